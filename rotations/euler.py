@@ -167,19 +167,19 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = 1e-6) -> np.ndarray:
     The matrix is turned into its unit quaternion (:meth:`Quaternion.from_matrix`), and
     the angles are read off half-angle combinations of its components, which keeps full
     accuracy at every angle, near gimbal lock included. Written for the intrinsic form
-    :math:`R = R_i(lpha) R_j(eta) R_t(\gamma)` (an extrinsic sequence is the intrinsic
+    :math:`R = R_i(\alpha) R_j(\beta) R_t(\gamma)` (an extrinsic sequence is the intrinsic
     one reversed), a proper Euler sequence (:math:`t = i`) has
 
     .. math::
 
-        q_0 = \cos	fraceta2 \cos S, \quad q_i = \cos	fraceta2 \sin S, \quad
-        q_j = \sin	fraceta2 \cos D, \quad \epsilon q_m = \sin	fraceta2 \sin D,
+        q_0 = \cos\tfrac\beta2 \cos S, \quad q_i = \cos\tfrac\beta2 \sin S, \quad
+        q_j = \sin\tfrac\beta2 \cos D, \quad \epsilon q_m = \sin\tfrac\beta2 \sin D,
 
-    with :math:`S = (lpha+\gamma)/2`, :math:`D = (lpha-\gamma)/2` and :math:`\epsilon`
-    the sign of the permutation :math:`(i, j, m)`, so :math:`lpha = S + D`,
+    with :math:`S = (\alpha+\gamma)/2`, :math:`D = (\alpha-\gamma)/2` and :math:`\epsilon`
+    the sign of the permutation :math:`(i, j, m)`, so :math:`\alpha = S + D`,
     :math:`\gamma = S - D`. A Tait–Bryan sequence has the same form in
     :math:`(q_0 + q_j, q_i + \epsilon q_m, q_0 - q_j, q_i - \epsilon q_m)` with
-    :math:`eta/2 + \pi/4` in place of :math:`eta/2` and :math:`\epsilon\gamma` in place
+    :math:`\beta/2 + \pi/4` in place of :math:`\beta/2` and :math:`\epsilon\gamma` in place
     of :math:`\gamma`. Both are proved in :mod:`rotations.proofs` (``1.1-euler-half-angles``).
 
     The outer angles lie in :math:`(-\pi, \pi]`, the middle one in :math:`[-\pi/2, \pi/2]`

@@ -119,6 +119,20 @@ _PAGE_STATE = """() => {
 }"""
 
 
+# A page that loads MathJax first holds only its configuration in window.MathJax; the
+# startup object, and its promise (resolved once the page is typeset), exist only after
+# the script has run. Wait for that promise itself, never for a state seen before it.
+_USES_MATHJAX = "() => document.querySelector('script[src*=\"mathjax\" i]') !== null"
+_STARTED = "() => !!(window.MathJax && MathJax.startup && MathJax.startup.promise)"
+_TYPESET = "async () => { await MathJax.startup.promise; return true; }"
+
+
+def _wait_for_typesetting(page) -> None:
+    if page.evaluate(_USES_MATHJAX):
+        page.wait_for_function(_STARTED, timeout=60000)
+        page.evaluate(_TYPESET)
+
+
 @pytest.mark.book
 def test_every_page_in_a_real_browser(browser, server):
     base, html = server
@@ -142,10 +156,7 @@ def test_every_page_in_a_real_browser(browser, server):
         page.on("console", lambda m, e=errors: e.append(m.text) if m.type == "error" else None)
         page.on("pageerror", lambda exc, e=errors: e.append(str(exc)))
         page.goto(f"{base}/{rel}", wait_until="load")
-        page.wait_for_function(
-            "() => !window.MathJax || (MathJax.startup && MathJax.startup.promise)"
-        )
-        page.evaluate("() => window.MathJax ? MathJax.startup.promise : null")
+        _wait_for_typesetting(page)
         state = page.evaluate(_PAGE_STATE)
         for tex in ("\\(", "\\[", "$$", "\\begin{", "\\frac", "\\mathrm"):
             if tex in state["text"]:
