@@ -182,7 +182,15 @@ def test_search_page_finds_quaternions(browser, server):
     base, _ = server
     page = browser.new_page()
     page.goto(f"{base}/search.html?q=quaternion", wait_until="load")
-    page.wait_for_selector("#search-results li", timeout=20000)
+    # Sphinx adds one hit every few milliseconds and writes the summary line last
+    page.wait_for_function(
+        "() => /Search finished|did not match/.test("
+        "(document.querySelector('#search-results .search-summary') || {}).innerText || '')",
+        timeout=60000,
+    )
+    summary = page.inner_text("#search-results .search-summary")
     hits = page.eval_on_selector_all("#search-results li a", "els => els.map(e => e.href)")
+    found = int(re.search(r"found (\d+) page", summary).group(1))
+    assert len({h.split("#")[0] for h in hits}) == found
     page.close()
     assert any(re.search(r"quaternion-(basics|properties)\.html", h) for h in hits), hits
