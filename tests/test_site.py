@@ -191,6 +191,6 @@ def test_search_page_finds_quaternions(browser, server):
     summary = page.inner_text("#search-results .search-summary")
     hits = page.eval_on_selector_all("#search-results li a", "els => els.map(e => e.href)")
     found = int(re.search(r"found (\d+) page", summary).group(1))
-    assert len({h.split("#")[0] for h in hits}) == found
+    assert page.locator("#search-results ul.search > li").count() == found
     page.close()
     assert any(re.search(r"quaternion-(basics|properties)\.html", h) for h in hits), hits
