@@ -28,7 +28,7 @@ put in one of these forms. No numeric evaluation is ever used.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import sympy as sp
@@ -36,14 +36,44 @@ import sympy as sp
 METHODS = ("expand", "cancel", "groebner", "trig", "exact")
 
 
+class Refused(ValueError):
+    """A build or claim that the checker will not decide (it is a failure, never a proof)."""
+
+
+@dataclass(frozen=True)
+class Goal:
+    r"""Residuals that must vanish wherever the relations ``assuming`` vanish.
+
+    A ``groebner`` or ``trig`` build that needs relations of its own returns a ``Goal``;
+    a plain tuple or list returned by a build is always a list of residuals.
+
+    Parameters
+    ----------
+    residuals : expression, Matrix, Quaternion or (nested) list of them
+        What must be zero.
+    assuming : expression, ``Eq`` or (nested) list of them
+        The relations, each meaning "= 0" (an ``Eq(x, y)`` means :math:`x - y = 0`).
+    """
+
+    residuals: object
+    assuming: tuple = ()
+
+    def __post_init__(self):
+        a = self.assuming
+        if not isinstance(a, (list, tuple)):
+            a = (a,)
+        object.__setattr__(self, "assuming", tuple(a))
+
+
 @dataclass(frozen=True)
 class Identity:
     """One identity of the catalogue.
 
-    ``build`` returns the residuals (expressions or matrices that must vanish) for the
-    methods ``expand``, ``cancel``, ``groebner`` and ``trig``; for ``groebner`` it may also
-    return ``(residuals, relations)``. For ``exact`` it returns a list of booleans that
-    were computed in exact arithmetic.
+    ``build`` returns the residuals (expressions, matrices, quaternions or nested lists of
+    them that must vanish) for the methods ``expand``, ``cancel``, ``groebner`` and
+    ``trig``; a ``groebner`` or ``trig`` build may return a :class:`Goal` to add relations
+    of its own. For ``exact`` it returns a boolean or a list of booleans that were computed
+    in exact arithmetic.
     """
 
     id: str
@@ -111,8 +141,12 @@ def registry() -> dict[str, Identity]:
 # --- residual plumbing ---------------------------------------------------------------
 
 
-def _entries(residuals) -> list:
-    """Flatten expressions, matrices, quaternions and nested lists into expressions."""
+def _entries(residuals, what: str = "residual") -> list:
+    """Flatten expressions, matrices, quaternions and nested lists into expressions.
+
+    Anything else (a boolean, a relation such as ``x < y``, a float array, a string) is
+    refused. For ``what="relation"``, an ``Eq(x, y)`` is read as :math:`x - y`.
+    """
     from ..quaternion import Quaternion
 
     out: list = []
@@ -120,13 +154,24 @@ def _entries(residuals) -> list:
     while stack:
         r = stack.pop()
         if isinstance(r, Quaternion):
-            out.extend(r.components())
+            stack.extend(reversed(r.components()))
         elif isinstance(r, sp.MatrixBase):
             out.extend(r)
         elif isinstance(r, (list, tuple)):
-            stack.extend(r)
+            stack.extend(reversed(r))
+        elif what == "relation" and isinstance(r, sp.Equality):
+            stack.append(r.lhs - r.rhs)
+        elif isinstance(r, sp.Expr) or (isinstance(r, int) and not isinstance(r, bool)):
+            out.append(sp.sympify(r))  # (a Symbol is also a sympy Boolean: test Expr first)
+        elif isinstance(r, (bool, sp.logic.boolalg.Boolean)):
+            raise Refused(f"a {what} must be an expression, got the boolean {r!r}")
+        elif isinstance(r, float):
+            raise Refused(f"a {what} contains the float {r!r}; constants must be exact")
         else:
-            out.append(sp.sympify(r))
+            raise Refused(f"cannot read {type(r).__name__} {r!r} as a {what}")
+    for e in out:
+        if e.has(sp.Float):
+            raise Refused(f"a {what} contains a Float ({sp.sstr(e)[:60]}); constants must be exact")
     return out
 
 
@@ -153,7 +198,7 @@ def _algebraize(exprs: list, subs: dict | None):
         for f in sorted(e.atoms(sp.sin, sp.cos), key=sp.default_sort_key):
             x = f.args[0]
             if not x.is_Symbol:
-                raise ValueError(f"cannot decide: trigonometric function of {x}")
+                raise Refused(f"cannot decide: trigonometric function of {x}")
             if x not in trig:
                 S, C = sp.Dummy(f"S_{x}"), sp.Dummy(f"C_{x}")
                 trig[x] = (S, C)
@@ -178,11 +223,16 @@ def _algebraize(exprs: list, subs: dict | None):
 def _reduce_modulo(exprs: list, relations: list, first: list) -> str:
     """'' if every numerator lies in the ideal of ``relations``; else what is left."""
     nums = [n for n in (_numerator(e) for e in exprs) if n != 0]
-    if not nums:
-        return ""
+    relations = [r for r in (sp.expand(r) for r in relations) if r != 0]
+    if any(r.is_number for r in relations):
+        raise Refused("the relations are inconsistent: 1 lies in their ideal")
+    if not relations:
+        return f"remainder {sp.sstr(nums[0])[:80]}" if nums else ""
     others = set().union(*(n.free_symbols for n in nums), *(r.free_symbols for r in relations))
     gens = list(first) + sorted(others - set(first), key=sp.default_sort_key)
     basis = sp.groebner(relations, *gens, order="lex")
+    if basis.exprs == [1]:
+        raise Refused("the relations are inconsistent: 1 lies in their ideal")
     for n in nums:
         _, rem = basis.reduce(n)
         if sp.expand(rem) != 0:
@@ -190,30 +240,59 @@ def _reduce_modulo(exprs: list, relations: list, first: list) -> str:
     return ""
 
 
-def decide(ident: Identity) -> str:
-    """Run the identity's method; '' when proven, else why not."""
-    built = ident.build()
-    if ident.method == "exact":
-        flags = list(built) if isinstance(built, Iterable) else [built]
-        bad = [i for i, f in enumerate(flags) if f is not True and f != sp.true]
+def _flags(built) -> list:
+    """The booleans of an ``exact`` build; anything that is not a boolean is refused."""
+    flags = list(built) if isinstance(built, (list, tuple)) else [built]
+    if not flags:
+        raise Refused("no comparisons: an empty build proves nothing")
+    for f in flags:
+        if not (isinstance(f, (bool, sp.logic.boolalg.BooleanAtom))):
+            raise Refused(f"an exact build must return booleans, got {type(f).__name__} {f!r}")
+    return flags
+
+
+def decide_built(method: str, built, relations=(), subs: dict | None = None) -> str:
+    """Decide what a build returned with ``method``; '' when proven, else why not.
+
+    Raises :class:`Refused` when the build does not have the shape its method requires.
+    """
+    if method not in METHODS:
+        raise Refused(f"unknown method {method!r}; valid methods: {', '.join(METHODS)}")
+    if method == "exact":
+        if isinstance(built, Goal):
+            raise Refused("an exact build returns booleans, not a Goal")
+        bad = [i for i, f in enumerate(_flags(built)) if f is not True and f != sp.true]
         return f"exact comparison {bad[0]} is false" if bad else ""
-    relations = list(ident.relations)
-    if isinstance(built, tuple) and len(built) == 2 and ident.method == "groebner":
-        built, extra = built
-        relations += list(extra)
+    relations = list(relations)
+    if isinstance(built, Goal):
+        if method not in ("groebner", "trig"):
+            raise Refused(f"a {method} build returns residuals, not a Goal with relations")
+        relations += list(built.assuming)
+        built = built.residuals
     exprs = _entries(built)
-    if ident.method == "expand":
+    if not exprs:
+        raise Refused("no residuals: an empty build proves nothing")
+    rels = _entries(relations, "relation")
+    if rels and method not in ("groebner", "trig"):
+        raise Refused(f"the {method} method takes no relations")
+    if method == "expand":
         bad = [e for e in exprs if sp.expand(e) != 0]
         return f"nonzero: {sp.sstr(sp.expand(bad[0]))[:80]}" if bad else ""
-    if ident.method == "cancel":
+    if method == "cancel":
         bad = [e for e in exprs if sp.cancel(sp.together(e)) != 0]
         return f"nonzero: {sp.sstr(sp.cancel(bad[0]))[:80]}" if bad else ""
-    if ident.method == "groebner":
-        if not relations:
-            raise ValueError("a groebner identity needs relations")
-        return _reduce_modulo(exprs, relations, [])
-    exprs, rels, names = _algebraize(exprs, ident.subs)
-    return _reduce_modulo(exprs, relations + rels, names)
+    if method == "groebner":
+        if not rels:
+            raise Refused("a groebner identity needs relations")
+        return _reduce_modulo(exprs, rels, [])
+    exprs, trig_rels, names = _algebraize(exprs + rels, subs)
+    exprs, rels = exprs[: len(exprs) - len(rels)], exprs[len(exprs) - len(rels) :]
+    return _reduce_modulo(exprs, rels + trig_rels, names)
+
+
+def decide(ident: Identity) -> str:
+    """Run the identity's method on its build; '' when proven, else why not."""
+    return decide_built(ident.method, ident.build(), ident.relations, ident.subs)
 
 
 def check(id: str) -> Result:
@@ -224,6 +303,8 @@ def check(id: str) -> Result:
     start = time.perf_counter()
     try:
         why = decide(ident)
+    except Refused as exc:
+        why = f"refused: {exc}"
     except Exception as exc:  # a check that cannot run is a failure, never a pass
         why = f"{type(exc).__name__}: {exc}"
     seconds = time.perf_counter() - start

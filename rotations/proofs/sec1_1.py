@@ -7,7 +7,7 @@ import sympy as sp
 from .. import euler_to_matrix, plane_rotation, rot_x, rot_y, rot_z
 from ..euler import SEQUENCES, _half_angle_parts, _plan
 from ..quaternion import Quaternion
-from ._core import identity, rows_and_columns
+from ._core import Goal, identity, rows_and_columns
 
 S = "1.1"
 theta, alpha, beta = sp.symbols("theta alpha beta")
@@ -182,7 +182,7 @@ def _():
 def _():
     M = sp.Matrix(3, 3, sp.symbols("m11 m12 m13 m21 m22 m23 m31 m32 m33"))
     G = M.T * M - sp.eye(3)
-    return M.det() ** 2 - 1, [G[i, j] for i in range(3) for j in range(i, 3)]
+    return Goal(M.det() ** 2 - 1, assuming=[G[i, j] for i in range(3) for j in range(i, 3)])
 
 
 @identity(
