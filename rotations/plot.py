@@ -11,6 +11,15 @@ import re
 
 import numpy as np
 
+try:
+    import matplotlib  # noqa: F401  (every figure below draws with it)
+except ImportError as exc:  # pragma: no cover - depends on the environment
+    raise ImportError(
+        "rotations.plot draws with matplotlib, which is not installed. Install the plot "
+        "extra: pip install 'rotations[plot]' (or, in a clone of the repository, "
+        "pip install -e '.[plot]')"
+    ) from exc
+
 from .axis_angle import axis_angle_to_matrix
 from .matrices import plane_rotation, rot_x, rot_y, rot_z
 
@@ -19,6 +28,7 @@ __all__ = [
     "composition_order_figure",
     "euler_explorer",
     "frame_figure",
+    "half_turns_figure",
     "quaternion_explorer",
     "drift_figure",
     "frame_animation",
@@ -63,7 +73,7 @@ def _frame(ax, R, alpha: float = 1.0, labels: bool = True, lw: float = 2.5) -> N
         col = R[:, k]
         ax.quiver(0, 0, 0, *col, color=_COLORS[k], alpha=alpha, lw=lw, arrow_length_ratio=0.12)
         if labels:
-            ax.text(*(1.12 * col), f"$Re_{k + 1}$", color=_COLORS[k])
+            ax.text(*(1.12 * col), rf"$R\,e_{k + 1}$", color=_COLORS[k])
 
 
 def plane_rotation_figure(theta: float = math.pi / 6):
@@ -132,7 +142,7 @@ def right_hand_rule_figure(axis=(1.0, 1.0, 1.0), vector=(1.0, 0.0, 0.0)):
     fig = plt.figure(figsize=(5.5, 5.5))
     ax = fig.add_subplot(projection="3d")
     ax.quiver(0, 0, 0, *(1.3 * n), color="k", lw=2.5, arrow_length_ratio=0.1)
-    ax.text(*(1.4 * n), r"$n$ (thumb)")
+    ax.text(*(1.3 * n + [0.0, -0.55, 0.3]), r"$n$ (thumb)")
     angles = np.linspace(0, 2 * math.pi, 100)
     path = np.einsum("kij,j->ki", axis_angle_to_matrix(n, angles), v)
     ax.plot(*path.T, color="tab:orange", lw=1.5)
@@ -145,7 +155,25 @@ def right_hand_rule_figure(axis=(1.0, 1.0, 1.0), vector=(1.0, 0.0, 0.0)):
     step = path[14] - path[12]
     ax.quiver(*mid, *(3 * step), color="tab:orange", lw=2.5, arrow_length_ratio=0.6)
     _axes3d(ax, lim=1.2, title="positive angles turn the way the fingers curl")
+    # look from the side of the tip of n, about 35° off the axis: the circle shows as an
+    # ellipse turning counter-clockwise, and the axis is still seen as an arrow
+    elev, azim = _view_near(n, 35.0)
+    ax.view_init(elev=elev, azim=azim)
     return _done(fig)
+
+
+def _view_near(n, degrees: float) -> tuple[float, float]:
+    """Elevation and azimuth of a viewing direction ``degrees`` away from the unit vector n."""
+    n = np.asarray(n, dtype=float)
+    side = np.cross(n, [0.0, 0.0, 1.0])
+    if np.linalg.norm(side) < 1e-9:
+        side = np.array([1.0, 0.0, 0.0])
+    side /= np.linalg.norm(side)
+    t = math.radians(degrees)
+    view = math.cos(t) * n + math.sin(t) * side  # tilted sideways, not upwards
+    elev = math.degrees(math.asin(max(-1.0, min(1.0, view[2]))))
+    azim = math.degrees(math.atan2(view[1], view[0]))
+    return elev, azim
 
 
 def double_cover_figure(theta: float = 2 * math.pi / 3):
@@ -159,14 +187,17 @@ def double_cover_figure(theta: float = 2 * math.pi / 3):
         ax.plot([0, math.cos(point)], [0, math.sin(point)], color=color, lw=2)
         ax.plot(math.cos(point), math.sin(point), "o", color=color, ms=9)
         ax.text(1.12 * math.cos(point), 1.12 * math.sin(point), label, color=color, fontsize=14)
-    ax.set_xlabel(r"$a = \cos(\theta/2)$")
-    ax.set_ylabel(r"$|\vec q| = \sin(\theta/2)$")
-    ax.set_title(r"half angles: $q$ and $-q$ are opposite points")
+    ax.set_xlabel(r"real part $q_0$")
+    ax.set_ylabel(r"signed component $\vec q \cdot n$ along the axis $n$")
+    ax.text(0.35 * math.cos(h / 2), 0.35 * math.sin(h / 2), r"$\theta/2$")
+    ax.plot(0.25 * np.cos(np.linspace(0, h, 30)), 0.25 * np.sin(np.linspace(0, h, 30)), color="k",
+            lw=1)  # fmt: skip
+    ax.set_title(r"$q = (\cos\frac{\theta}{2}, \sin\frac{\theta}{2}\,n)$ and $-q$: opposite points")
     ax.set_aspect("equal")
     ax.set_xlim(-1.4, 1.4)
     ax.set_ylim(-1.4, 1.4)
     turn = np.linspace(0, 4 * math.pi, 400)
-    bx.plot(turn, np.cos(turn / 2), label=r"$a = \cos(\theta/2)$: period $4\pi$")
+    bx.plot(turn, np.cos(turn / 2), label=r"$q_0 = \cos(\theta/2)$: period $4\pi$")
     bx.plot(turn, np.cos(turn), label=r"$\cos\theta$ (in the matrix): period $2\pi$")
     bx.axvline(2 * math.pi, color="0.6", ls="--")
     bx.set_xticks([0, math.pi, 2 * math.pi, 3 * math.pi, 4 * math.pi],
@@ -285,6 +316,80 @@ def frame_figure(R, title: str = ""):
     _frame(ax, np.eye(3), alpha=0.2, labels=False, lw=1)
     _frame(ax, np.asarray(R))
     _axes3d(ax, title=title)
+    return _done(fig)
+
+
+def half_turns_figure(theta: float = 2 * math.pi / 3, v=(1.0, 0.0, 0.7)):
+    r"""Conjugation as two half turns: :math:`v_\perp \to q v_\perp \to q v_\perp q^*`.
+
+    The axis is :math:`n = e_z`. Left, in space: :math:`v = v_\parallel + v_\perp`, the
+    part :math:`v_\parallel` along the axis that conjugation keeps, and the perpendicular
+    part turned by :math:`\theta/2` by the left factor and by another :math:`\theta/2` by the
+    right factor. Right, the plane perpendicular to :math:`n` seen from the tip of
+    :math:`n`. Every point is computed with :class:`~rotations.Quaternion` products.
+    """
+    from .quaternion import Quaternion
+
+    plt = _pyplot()
+    n = np.array([0.0, 0.0, 1.0])
+    v = np.asarray(v, dtype=float)
+    q = Quaternion.from_axis_angle(n, theta)
+    v_par = (v @ n) * n
+    v_perp = v - v_par
+    left = q * Quaternion(0.0, *v_perp)  # q v⊥: still a vector, since n ⊥ v⊥
+    both = left * q.conj()  # q v⊥ q*
+    image = q * Quaternion(0.0, *v) * q.conj()  # q v q* = v∥ + q v⊥ q*
+    half = np.array([left.b, left.c, left.d])
+    full = np.array([both.b, both.c, both.d])
+    turned = np.array([image.b, image.c, image.d])
+
+    fig = plt.figure(figsize=(11, 5))
+    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    ax.quiver(0, 0, 0, *(1.25 * n), color="k", lw=2, arrow_length_ratio=0.08)
+    ax.text(*(1.3 * n), r"$n$")
+    ring = np.linspace(0, 2 * math.pi, 100)
+    radius = np.linalg.norm(v_perp)
+    for height in (0.0, v @ n):
+        ax.plot(radius * np.cos(ring), radius * np.sin(ring), np.full_like(ring, height),
+                color="0.85", lw=1)  # fmt: skip
+    ax.quiver(0, 0, 0, *v, color="0.45", lw=2, arrow_length_ratio=0.08)
+    ax.text(*(1.08 * v), r"$v$", color="0.3")
+    ax.quiver(0, 0, 0, *turned, color="tab:orange", lw=2.5, arrow_length_ratio=0.08)
+    ax.text(*(1.08 * turned), r"$q v q^*$", color="tab:orange")
+    ax.plot(*np.stack([v_par, v]).T, ls=":", color="0.45")
+    ax.plot(*np.stack([v_par, turned]).T, ls=":", color="tab:orange")
+    for w, color, name in ((v_perp, "tab:blue", r"$v_\perp$"), (half, "tab:purple", r"$q v_\perp$"),
+                           (full, "tab:red", r"$q v_\perp q^*$")):  # fmt: skip
+        ax.quiver(0, 0, 0, *w, color=color, lw=2, arrow_length_ratio=0.1)
+        ax.text(*(1.12 * w), name, color=color)
+    _axes3d(ax, lim=1.1, title=r"$q v q^* = v_\parallel + q v_\perp q^*$")
+    ax.view_init(elev=28, azim=-30)
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_zticks([])
+
+    bx = fig.add_subplot(1, 2, 2)
+    bx.plot(radius * np.cos(ring), radius * np.sin(ring), color="0.85", lw=1)
+    start = math.atan2(v_perp[1], v_perp[0])
+    for w, color, name in ((v_perp, "tab:blue", r"$v_\perp$"), (half, "tab:purple", r"$q v_\perp$"),
+                           (full, "tab:red", r"$q v_\perp q^*$")):  # fmt: skip
+        bx.annotate("", w[:2], (0, 0), arrowprops={"arrowstyle": "->", "color": color, "lw": 2})
+        bx.text(*(1.1 * w[:2]), name, color=color, ha="center")
+    for k, (label, r) in enumerate(((r"left factor $q$: $\theta/2$", 0.35),
+                                    (r"right factor $q^*$: $\theta/2$", 0.55))):  # fmt: skip
+        arc = np.linspace(start + k * theta / 2, start + (k + 1) * theta / 2, 30)
+        bx.plot(r * np.cos(arc), r * np.sin(arc), color="k", lw=1)
+        mid = arc[len(arc) // 2]
+        bx.text((r + 0.05) * math.cos(mid), (r + 0.05) * math.sin(mid), label, fontsize=9)
+    bx.set_aspect("equal")
+    bx.set_xlim(-1.3, 1.3)
+    bx.set_ylim(-1.3, 1.3)
+    bx.set_xticks([])
+    bx.set_yticks([])
+    bx.set_title(
+        rf"the plane $\perp n$ seen from the tip of $n$; $\theta = {math.degrees(theta):.0f}°$"
+    )
+    fig.tight_layout()
     return _done(fig)
 
 
