@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 from typing import Any
 
 import numpy as np
@@ -30,11 +31,21 @@ def sympy():
 
 
 def as_finite(x: Any, name: str) -> np.ndarray:
-    """``x`` as a float array; NaN or inf is an error, never a silent result."""
+    """``x`` as a float array; NaN, inf, complex numbers and strings are errors."""
     try:
-        arr = np.asarray(x, dtype=float)
+        arr = np.asarray(x)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be real numbers, got {x!r}") from exc
+        raise ValueError(f"{name} must be real numbers in a regular array, got {x!r:.80}") from exc
+    if arr.dtype.kind not in "biuf":
+        if arr.dtype.kind == "c":
+            raise ValueError(f"{name} must be real numbers, got complex values")
+        if is_symbolic(x) or arr.dtype.kind == "O" and any(map(is_symbolic, arr.flat)):
+            raise ValueError(
+                f"{name} mixes sympy expressions with numbers or arrays; symbolic input is "
+                "taken as single sympy expressions, not as arrays"
+            )
+        raise ValueError(f"{name} must be real numbers, got {x!r:.80}")
+    arr = arr.astype(float, copy=False)
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} contains NaN or inf; expected finite real numbers")
     return arr
@@ -49,11 +60,15 @@ def trailing_shape(arr: np.ndarray, shape: tuple[int, ...], name: str) -> None:
 
 
 def cos_sin(theta: Any, symbolic: bool):
-    """``(cos θ, sin θ)``; for numeric input, a float array checked to be finite."""
+    """``(cos θ, sin θ)``: of one sympy expression, or of a float array checked to be finite."""
     if symbolic:
-        sp = sympy()
-        t = sp.sympify(theta)
-        return sp.cos(t), sp.sin(t)
+        if isinstance(theta, (list, tuple, np.ndarray)):
+            raise ValueError(
+                "symbolic angles are taken one at a time: pass a single sympy expression, "
+                f"got {type(theta).__name__}"
+            )
+        t = sympy().sympify(theta)
+        return SP.cos(t), SP.sin(t)
     t = as_finite(theta, "angle")
     return np.cos(t), np.sin(t)
 
@@ -75,63 +90,78 @@ def assemble(rows: list[list[Any]], symbolic: bool):
     return out
 
 
-def unit_axis(axis: Any, symbolic: bool):
-    """The axis as three components of a unit vector; a zero axis is an error."""
-    if symbolic:
-        sp = sympy()
-        n = [sp.sympify(v) for v in axis]
-        if len(n) != 3:
-            raise ValueError(f"axis must have 3 components, got {len(n)}")
-        n2 = sp.cancel(n[0] ** 2 + n[1] ** 2 + n[2] ** 2)
-        if n2 == 0:
-            raise ValueError("axis has zero length; expected a nonzero 3-vector")
-        if n2 == 1:
-            return n
-        r = sp.sqrt(n2)
-        return [v / r for v in n]
-    arr = as_finite(axis, "axis")
-    trailing_shape(arr, (3,), "axis")
-    length = np.sqrt(np.einsum("...i,...i->...", arr, arr))
-    if np.any(length < 1e-300) or not np.all(np.isfinite(length)):
-        raise ValueError("axis has zero length; expected a nonzero 3-vector")
-    unit = arr / length[..., None]
-    return unit[..., 0], unit[..., 1], unit[..., 2]
-
-
-# --- evaluation of formulas on floats or, blockwise, on arrays -------------------------
+# --- evaluation of formulas on floats, blockwise on arrays, and on symbols ----------------
 #
-# A kernel is a function of component arrays (or floats) that returns a tuple of entries,
-# written once with arithmetic operators and the functions of a namespace ``xp``. On single
-# inputs it runs on Python floats with ``math``; on batches it runs block by block, so that
-# its temporaries stay in the processor's cache.
+# A kernel is a module-level function whose first parameter is a namespace ``xp`` and whose
+# other parameters are components (floats, arrays or sympy expressions). It returns a tuple of
+# entries, written once with arithmetic operators and the functions of ``xp``, and with exact
+# constants (``2 / n2``, never ``2.0 / n2``). On single inputs it runs on Python floats
+# (:class:`PY`), on batches block by block on arrays (:class:`NP`, so that its temporaries
+# stay in the processor's cache), and on sympy symbols (:class:`SP`): the proofs of
+# :mod:`rotations.proofs` run the very kernels that compute the numbers. A kernel that
+# branches takes the branch as an optional keyword; the numeric namespaces decide it, and a
+# proof names it, so that each branch is proved under its own condition.
 
 BLOCK = 32768
+
+# The default tolerance of every check that a matrix is a rotation (rotations.matrices.ATOL).
+ATOL = 1e-6
+
+# |q|² (or |w|²) outside [2⁻⁹⁰⁰, 2¹⁰⁰⁰] has lost digits to underflow or is near overflow: the
+# components are then divided by a power of two first, which is exact.
+_TINY, _HUGE = 2.0**-900, 2.0**1000
 
 
 def _threads() -> int:
     """Worker threads for large batches: ROTATIONS_THREADS, else the cores (at most 4)."""
-    env = os.environ.get("ROTATIONS_THREADS", "")
-    if env.strip():
-        return max(1, int(env))
+    env = os.environ.get("ROTATIONS_THREADS", "").strip()
+    if env:
+        try:
+            value = int(env)
+        except ValueError:
+            raise ValueError(f"ROTATIONS_THREADS must be a positive integer, got {env!r}") from None
+        if value < 1:
+            raise ValueError(f"ROTATIONS_THREADS must be a positive integer, got {env!r}")
+        return value
     return max(1, min(4, os.cpu_count() or 1))
 
 
 THREADS = _threads()
 _POOL: list = []
+_POOL_LOCK = threading.Lock()
 
 
 def _pool():
-    if not _POOL:
-        from concurrent.futures import ThreadPoolExecutor
+    with _POOL_LOCK:  # two threads making their first large call get one pool
+        if not _POOL:
+            from concurrent.futures import ThreadPoolExecutor
 
-        _POOL.append(ThreadPoolExecutor(THREADS, thread_name_prefix="rotations"))
-    return _POOL[0]
+            _POOL.append(ThreadPoolExecutor(THREADS, thread_name_prefix="rotations"))
+        return _POOL[0]
+
+
+def _forget_pool() -> None:
+    """In a forked child the parent's worker threads do not exist: start a new pool."""
+    global _POOL_LOCK
+    _POOL_LOCK = threading.Lock()
+    _POOL.clear()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_forget_pool)
+
+
+def _power_of_two_scale(m):
+    """The power of two 2⁻ᵉ with m·2⁻ᵉ in [1/2, 1) (1 where m is 0), at most 2¹⁰⁰⁰ so that it
+    is itself a float (a subnormal m then lands near 2⁻⁷⁴, far from underflow)."""
+    _, e = np.frexp(m)
+    return np.ldexp(1.0, np.minimum(1000, -e))
 
 
 class PY:
     """Scalar namespace: Python floats and ``math``."""
 
-    sqrt, cos, sin, atan2, hypot = math.sqrt, math.cos, math.sin, math.atan2, math.hypot
+    sqrt, cos, sin, atan2, pi = math.sqrt, math.cos, math.sin, math.atan2, math.pi
 
     @staticmethod
     def where(cond, x, y):
@@ -151,11 +181,27 @@ class PY:
     def choose(k, options):
         return options[k]
 
+    @staticmethod
+    def wrap(x):
+        """The angle in (-π, π]."""
+        return math.pi - (math.pi - x) % (2.0 * math.pi)
+
+    @staticmethod
+    def out_of_range(n2) -> bool:
+        return not _TINY <= n2 <= _HUGE
+
+    @staticmethod
+    def rescale(*values):
+        """``(f, f v₁, f v₂, …)`` with f the power of two that brings max |vᵢ| into [1/2, 1)."""
+        m = max(map(abs, values))
+        f = math.ldexp(1.0, min(1000, -math.frexp(m)[1])) if m else 1.0
+        return (f, *(v * f for v in values))
+
 
 class NP:
     """Array namespace: numpy."""
 
-    sqrt, cos, sin, atan2, hypot, where = np.sqrt, np.cos, np.sin, np.arctan2, np.hypot, np.where
+    sqrt, cos, sin, atan2, where, pi = np.sqrt, np.cos, np.sin, np.arctan2, np.where, np.pi
 
     any = staticmethod(np.any)
 
@@ -173,6 +219,98 @@ class NP:
     @staticmethod
     def choose(k, options):
         return np.choose(k, options)
+
+    @staticmethod
+    def wrap(x):
+        """The angles in (-π, π]."""
+        return np.pi - (np.pi - x) % (2.0 * np.pi)
+
+    @staticmethod
+    def out_of_range(n2) -> bool:
+        # two reductions over the block; the rescaling itself is rare
+        return not (n2.min() >= _TINY and n2.max() <= _HUGE)
+
+    @staticmethod
+    def rescale(*values):
+        f = _power_of_two_scale(NP.maxabs(*values))
+        return (f, *(v * f for v in values))
+
+
+class _Symbolic:
+    """Symbolic namespace: sympy, exact. Branches must be named by the caller.
+
+    Exact arithmetic neither overflows nor underflows, so :meth:`out_of_range` is always
+    false, and :meth:`wrap` keeps an angle as it is (the numeric namespaces only add a
+    multiple of 2π, which changes no sine or cosine).
+    """
+
+    @staticmethod
+    def sqrt(x):
+        return sympy().sqrt(x)
+
+    @staticmethod
+    def cos(x):
+        return sympy().cos(x)
+
+    @staticmethod
+    def sin(x):
+        return sympy().sin(x)
+
+    @staticmethod
+    def atan2(y, x):
+        return sympy().atan2(y, x)
+
+    @staticmethod
+    def where(cond, x, y):
+        if cond is True or cond is False:
+            return x if cond else y
+        return sympy().Piecewise((x, cond), (y, True))
+
+    @staticmethod
+    def any(x) -> bool:
+        if x is True or x is False:
+            return x
+        return bool(sympy().sympify(x) == sympy().true)
+
+    @staticmethod
+    def argmax(*values):
+        raise ValueError(
+            "the branch of this formula depends on which value is largest, which symbols do "
+            "not decide; rotations.proofs proves each branch separately"
+        )
+
+    @staticmethod
+    def maxabs(*values):
+        sp = sympy()
+        return sp.Max(*(sp.Abs(v) for v in values))
+
+    @staticmethod
+    def choose(k, options):
+        return options[k]
+
+    @staticmethod
+    def wrap(x):
+        return x
+
+    @staticmethod
+    def out_of_range(n2) -> bool:
+        return False
+
+    @staticmethod
+    def rescale(*values):
+        return (1, *values)
+
+    @property
+    def pi(self):
+        return sympy().pi
+
+
+SP = _Symbolic()
+
+
+def namespace(*values):
+    """SP if any value is symbolic, else PY (callers use NP for batches)."""
+    return SP if is_symbolic(*values) else PY
 
 
 def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=None):
@@ -216,3 +354,17 @@ def flat(x, shape) -> np.ndarray:
     if isinstance(x, np.ndarray) and x.shape == shape:
         return x.reshape(-1)
     return np.broadcast_to(x, shape).reshape(-1)
+
+
+def evaluate(kernel, comps, shape, count, *, soa=True, trailing=None, symbolic=False):
+    """Run ``kernel`` on sympy (``symbolic``), on floats (shape ``()``) or blockwise on arrays.
+
+    Returns the kernel's tuple of entries for symbols and floats, and for arrays what
+    :func:`blocked` returns.
+    """
+    if symbolic:
+        return kernel(SP, *comps)
+    if shape == ():
+        return kernel(PY, *(float(c) for c in comps))
+    ins = [flat(c, shape) for c in comps]
+    return blocked(lambda *x: kernel(NP, *x), ins, count, soa, shape, trailing)

@@ -9,18 +9,19 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._backend import (
+    ATOL,
     NP,
     PY,
+    SP,
     as_finite,
     assemble,
     blocked,
-    cos_sin,
     flat,
     is_symbolic,
+    sympy,
     trailing_shape,
-    unit_axis,
 )
-from .quaternion import Quaternion
+from .quaternion import Quaternion, _rows, _scaled, _symbolic_vector
 
 __all__ = ["axis_angle_to_matrix", "matrix_to_axis_angle"]
 
@@ -32,8 +33,9 @@ def axis_angle_to_matrix(axis: ArrayLike, angle: ArrayLike):
               \qquad [n]_\times = \begin{pmatrix} 0 & -n_3 & n_2 \\ n_3 & 0 & -n_1 \\
                                                   -n_2 & n_1 & 0 \end{pmatrix}
 
-    Numerically :math:`1 - \cos\theta` is computed as :math:`2\sin^2(\theta/2)`, which
-    keeps its digits for small angles.
+    The kernel computes :math:`1 - \cos\theta` as :math:`2\sin^2(\theta/2)` and
+    :math:`\sin\theta` as :math:`2\sin(\theta/2)\cos(\theta/2)`, which keeps the digits
+    of small angles; the catalogue proves it equals the formula above, on symbols.
 
     Parameters
     ----------
@@ -53,17 +55,8 @@ def axis_angle_to_matrix(axis: ArrayLike, angle: ArrayLike):
     True
     """
     if is_symbolic(axis, angle):
-        n1, n2, n3 = unit_axis(axis, True)
-        c, s = cos_sin(angle, True)
-        v = 1 - c
-        return assemble(
-            [
-                [c + v * n1 * n1, v * n1 * n2 - s * n3, v * n1 * n3 + s * n2],
-                [v * n1 * n2 + s * n3, c + v * n2 * n2, v * n2 * n3 - s * n1],
-                [v * n1 * n3 - s * n2, v * n2 * n3 + s * n1, c + v * n3 * n3],
-            ],
-            True,
-        )
+        w = _symbolic_vector(axis, "axis")
+        return assemble(_rows(_rodrigues(SP, *w, sympy().sympify(angle))), True)
     w = as_finite(axis, "axis")
     trailing_shape(w, (3,), "axis")
     theta = as_finite(angle, "angle")
@@ -75,20 +68,21 @@ def axis_angle_to_matrix(axis: ArrayLike, angle: ArrayLike):
 
 
 def _rodrigues(xp, w1, w2, w3, theta) -> tuple:
-    """Entries of Rodrigues' formula from the half angle (1 − cos θ = 2 sin²(θ/2))."""
-    length = xp.sqrt(w1 * w1 + w2 * w2 + w3 * w3)
-    if xp.any(length < 1e-300):
+    """Entries of Rodrigues' formula, n = w/|w|, from the half angle (1 − cos θ = 2 sin²(θ/2))."""
+    f, w1, w2, w3, n2 = _scaled(xp, w1, w2, w3)
+    if xp.any(n2 == 0):
         raise ValueError("axis has zero length; expected a nonzero 3-vector")
+    length = xp.sqrt(n2)
     n1, n2, n3 = w1 / length, w2 / length, w3 / length
-    sh, ch = xp.sin(0.5 * theta), xp.cos(0.5 * theta)  # two sines instead of three
-    v = 2.0 * sh * sh
-    c, s = 1.0 - v, 2.0 * sh * ch
+    sh, ch = xp.sin(theta / 2), xp.cos(theta / 2)  # two sines instead of three
+    v = 2 * sh * sh
+    c, s = 1 - v, 2 * sh * ch
     return (c + v * n1 * n1, v * n1 * n2 - s * n3, v * n1 * n3 + s * n2,
             v * n1 * n2 + s * n3, c + v * n2 * n2, v * n2 * n3 - s * n1,
             v * n1 * n3 - s * n2, v * n2 * n3 + s * n1, c + v * n3 * n3)  # fmt: skip
 
 
-def matrix_to_axis_angle(R: ArrayLike, atol: float = 1e-6):
+def matrix_to_axis_angle(R: ArrayLike, atol: float = ATOL):
     r"""Unit axis and angle :math:`\theta \in [0, \pi]` of a rotation matrix.
 
     Goes through :meth:`Quaternion.from_matrix` (Shepperd's method, so a half turn is as
@@ -119,5 +113,8 @@ def matrix_to_axis_angle(R: ArrayLike, atol: float = 1e-6):
     (array([1., 1., 0.]), 3.141592654)
     """
     if is_symbolic(R):
-        raise ValueError("matrix_to_axis_angle needs a numeric matrix")
+        raise ValueError(
+            "matrix_to_axis_angle needs numbers (it goes through Quaternion.from_matrix, "
+            "whose branch symbols do not decide)"
+        )
     return Quaternion.from_matrix(R, atol).to_axis_angle()

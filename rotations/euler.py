@@ -16,14 +16,13 @@ agree (``xyx xzx yxy yzy zxz zyz``); each is read extrinsically or intrinsically
 
 from __future__ import annotations
 
-import math
 import warnings
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._backend import NP, PY, as_finite, blocked, flat, is_symbolic, sympy, trailing_shape
-from .matrices import rot_x, rot_y, rot_z
+from ._backend import ATOL, NP, PY, SP, as_finite, blocked, flat, is_symbolic, sympy, trailing_shape
+from .matrices import _principal
 
 __all__ = ["GimbalLockWarning", "SEQUENCES", "euler_to_matrix", "matrix_to_euler"]
 
@@ -32,7 +31,6 @@ SEQUENCES = (
     "xyx", "xzx", "yxy", "yzy", "zxz", "zyz",
 )  # fmt: skip
 
-_ELEMENTARY = {"x": rot_x, "y": rot_y, "z": rot_z}
 _LOCK_TOL = 1e-10
 
 
@@ -85,6 +83,7 @@ def euler_to_matrix(angles: ArrayLike, seq: str):
     --------
     The notes' general rotation, x first, then y, then z about the fixed axes:
 
+    >>> from rotations import rot_x, rot_y, rot_z
     >>> a = [0.1, 0.2, 0.3]
     >>> np.allclose(euler_to_matrix(a, "xyz"), rot_z(0.3) @ rot_y(0.2) @ rot_x(0.1))
     True
@@ -92,19 +91,23 @@ def euler_to_matrix(angles: ArrayLike, seq: str):
     True
     """
     axes, extrinsic = _parse(seq)
+    # the product in the order it is written: R_i(θ₀) R_j(θ₁) R_k(θ₂) intrinsic, and the
+    # extrinsic sequence reversed, R_k(θ₂) R_j(θ₁) R_i(θ₀)
+    order = tuple("xyz".index(ax) for ax in axes)
+    if extrinsic:
+        order = order[::-1]
     if is_symbolic(angles):
         t = [sympy().sympify(v) for v in angles]
         if len(t) != 3:
             raise ValueError(f"angles must have 3 entries, got {len(t)}")
-        first, second, third = (_ELEMENTARY[ax](th) for ax, th in zip(axes, t, strict=True))
-        return third @ second @ first if extrinsic else first @ second @ third
-    # numerically: the product of the three axis quaternions, then its matrix
-    # (the two agree: identity 1.1-euler-as-quaternions of the proof catalogue)
+        if extrinsic:
+            t = t[::-1]
+        e = _euler_matrix(SP, order, *t)
+        return sympy().Matrix(3, 3, list(e))
     arr = as_finite(angles, "angles")
     trailing_shape(arr, (3,), "angles")
-    order = ["xyz".index(ax) for ax in axes]
     if extrinsic:
-        order, arr = order[::-1], arr[..., ::-1]
+        arr = arr[..., ::-1]
     if arr.ndim == 1:
         return np.array(_euler_matrix(PY, order, *arr.tolist())).reshape(3, 3)
     shape = arr.shape[:-1]
@@ -112,18 +115,35 @@ def euler_to_matrix(angles: ArrayLike, seq: str):
     return blocked(lambda *t: _euler_matrix(NP, order, *t), ins, 9, False, shape, (3, 3))
 
 
-def _euler_matrix(xp, order, t0, t1, t2) -> tuple:
-    """Entries of R(q_i(t0) q_j(t1) q_k(t2)) for the axes ``order = (i, j, k)``."""
-    from .quaternion import Quaternion, _matrix_entries
+def _const(x, value: int) -> bool:
+    """Whether x is the integer constant ``value`` (a structural 0 or 1 of a principal turn)."""
+    return isinstance(x, int) and x == value
 
-    q = None
-    for axis, t in zip(order, (t0, t1, t2), strict=True):
-        h = 0.5 * t
-        vec = [0.0, 0.0, 0.0]
-        vec[axis] = xp.sin(h)
-        factor = Quaternion._new(xp.cos(h), *vec, False)
-        q = factor if q is None else q * factor
-    return _matrix_entries(*q.components())
+
+def _product(A, B) -> tuple:
+    """The product of two 3×3 matrices given row by row, skipping the integer constants 0 and 1
+    (a product of principal turns is then as short as its written-out formula)."""
+    out = []
+    for i in range(3):
+        for j in range(3):
+            total = 0
+            for k in range(3):
+                x, y = A[3 * i + k], B[3 * k + j]
+                if _const(x, 0) or _const(y, 0):
+                    continue
+                term = y if _const(x, 1) else x if _const(y, 1) else x * y
+                total = term if _const(total, 0) else total + term
+            out.append(total)
+    return tuple(out)
+
+
+def _euler_matrix(xp, order, t0, t1, t2) -> tuple:
+    """Entries of R_i(t0) R_j(t1) R_k(t2) for the axes ``order = (i, j, k)``."""
+    i, j, k = order
+    first = _principal(xp, i, xp.cos(t0), xp.sin(t0))
+    second = _principal(xp, j, xp.cos(t1), xp.sin(t1))
+    third = _principal(xp, k, xp.cos(t2), xp.sin(t2))
+    return _product(_product(first, second), third)
 
 
 def _plan(axes: str, extrinsic: bool) -> tuple[int, int, int, int, int]:
@@ -140,7 +160,7 @@ def _plan(axes: str, extrinsic: bool) -> tuple[int, int, int, int, int]:
     return i, j, t, m, eps
 
 
-def _half_angle_parts(q, plan):
+def _half_angle_parts(q, plan):  # q: a Quaternion or a tuple (a, b, c, d)
     """The four numbers whose angles are half sums and differences of the outer angles.
 
     For ``q = q_i(α) q_j(β) q_t(γ)`` with components ``q0`` and ``q_i, q_j, q_m`` along
@@ -154,14 +174,14 @@ def _half_angle_parts(q, plan):
     Works on numbers, arrays and sympy expressions alike (the proofs use it).
     """
     i, j, t, m, eps = plan
-    vec = (q.b, q.c, q.d)
-    q0, qi, qj, qm = q.a, vec[i], vec[j], vec[m]
+    q0, *vec = q.components() if hasattr(q, "components") else q
+    qi, qj, qm = vec[i], vec[j], vec[m]
     if t == i:
         return (q0, qi, qj, eps * qm), 1
     return (q0 + qj, qi + eps * qm, q0 - qj, qi - eps * qm), eps
 
 
-def matrix_to_euler(R: ArrayLike, seq: str, atol: float = 1e-6) -> np.ndarray:
+def matrix_to_euler(R: ArrayLike, seq: str, atol: float = ATOL) -> np.ndarray:
     r"""Euler angles of a rotation matrix, the inverse of :func:`euler_to_matrix`.
 
     The matrix is turned into its unit quaternion (:meth:`Quaternion.from_matrix`), and
@@ -217,17 +237,22 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = 1e-6) -> np.ndarray:
 
     axes, extrinsic = _parse(seq)
     plan = _plan(axes, extrinsic)
+    if is_symbolic(R):
+        raise ValueError(
+            "matrix_to_euler needs numbers (it goes through Quaternion.from_matrix, whose "
+            "branch symbols do not decide)"
+        )
     q = Quaternion.from_matrix(R, atol)  # validates R
     if q.shape == ():
-        *angles, locked = _euler_from_quaternion(PY, plan, extrinsic, q)
-        out = np.array(angles)
+        *angles, locked = _euler_angles(PY, plan, extrinsic, *q.components())
+        out = np.array(angles) + 0.0
     else:
         locks = []  # one flag per block
 
         def kernel(*c):
-            *angles, lock = _euler_from_quaternion(NP, plan, extrinsic, Quaternion._new(*c, False))
+            *angles, lock = _euler_angles(NP, plan, extrinsic, *c)
             locks.append(bool(np.any(lock)))
-            return angles
+            return [x + 0.0 for x in angles]
 
         comps = [flat(c, q.shape) for c in q.components()]
         out = blocked(kernel, comps, 3, False, q.shape)
@@ -242,25 +267,28 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = 1e-6) -> np.ndarray:
     return out
 
 
-def _euler_from_quaternion(xp, plan, extrinsic, q) -> tuple:
-    """Angles (first, middle, third) and the lock flag, from the unit quaternion of R."""
-    (p0, p1, p2, p3), sign = _half_angle_parts(q, plan)
-    big, small = xp.hypot(p0, p1), xp.hypot(p2, p3)
+def _euler_angles(xp, plan, extrinsic, a, b, c, d, lock=None) -> tuple:
+    """Angles (first, middle, third) and the lock flag, from the unit quaternion of R.
+
+    Branch ``lock``: ``"d"`` (the difference D is undefined: β at 0 for proper Euler, at
+    +π/2 for Tait–Bryan), ``"s"`` (the sum S is undefined) or ``"none"``; decided here for
+    numbers, named by a proof.
+    """
+    (p0, p1, p2, p3), sign = _half_angle_parts((a, b, c, d), plan)
+    big, small = xp.sqrt(p0 * p0 + p1 * p1), xp.sqrt(p2 * p2 + p3 * p3)
     u = xp.atan2(small, big)  # β/2, or π/4 − β/2 for Tait–Bryan
-    beta = 2.0 * u if plan[2] == plan[0] else math.pi / 2 - 2.0 * u
+    beta = 2 * u if plan[2] == plan[0] else xp.pi / 2 - 2 * u
     S, D = xp.atan2(p1, p0), xp.atan2(p3, p2)
-    lock_d, lock_s = small <= _LOCK_TOL, big <= _LOCK_TOL
+    if lock is None:
+        lock_d, lock_s = small <= _LOCK_TOL, big <= _LOCK_TOL
+    else:
+        lock_d, lock_s = lock == "d", lock == "s"
     # At a lock the third angle applied, γ (intrinsic) or α (extrinsic), is set to 0.
     if extrinsic:
-        alpha = xp.where(lock_d | lock_s, 0.0, S + D)
-        gamma = xp.where(lock_d, 2.0 * sign * S, xp.where(lock_s, -2.0 * sign * D, sign * (S - D)))
+        alpha = xp.where(lock_d | lock_s, 0, S + D)
+        gamma = xp.where(lock_d, 2 * sign * S, xp.where(lock_s, -2 * sign * D, sign * (S - D)))
         first, third = gamma, alpha
     else:
-        first = xp.where(lock_d, 2.0 * S, xp.where(lock_s, 2.0 * D, S + D))
-        third = xp.where(lock_d | lock_s, 0.0, sign * (S - D))
-    return _wrap(first), beta + 0.0, _wrap(third), lock_d | lock_s
-
-
-def _wrap(x):
-    """Angles to (-π, π]; works on floats and arrays alike."""
-    return math.pi - (math.pi - x) % (2.0 * math.pi) + 0.0
+        first = xp.where(lock_d, 2 * S, xp.where(lock_s, 2 * D, S + D))
+        third = xp.where(lock_d | lock_s, 0, sign * (S - D))
+    return xp.wrap(first), beta, xp.wrap(third), lock_d | lock_s

@@ -1,8 +1,14 @@
-"""Rotation matrices: the plane rotation, the three principal-axis rotations, and checks.
+r"""Rotation matrices: the plane rotation, the three principal-axis rotations, and checks.
 
 Matrices act on column vectors (``v' = R @ v``), rotations are active and angles are in
 radians. Every function here accepts a scalar or an array of angles (returning a batch
 ``(..., 3, 3)``) or a sympy expression (returning a ``sympy.Matrix``).
+
+:data:`ATOL` is the one default tolerance of every check that a matrix is a rotation
+(:func:`is_rotation_matrix`, :meth:`Quaternion.from_matrix`, :func:`matrix_to_euler`, ...):
+1e-6 on every entry of :math:`R^\mathsf{T} R - I` and on :math:`\det R - 1`, loose enough
+for matrices stored in single precision (about 1e-7) and tight enough to refuse a matrix
+that is visibly not a rotation.
 """
 
 from __future__ import annotations
@@ -10,7 +16,17 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._backend import NP, PY, as_finite, assemble, blocked, cos_sin, is_symbolic, trailing_shape
+from ._backend import (
+    ATOL,
+    NP,
+    PY,
+    as_finite,
+    assemble,
+    blocked,
+    cos_sin,
+    is_symbolic,
+    trailing_shape,
+)
 
 __all__ = [
     "plane_rotation",
@@ -19,6 +35,7 @@ __all__ = [
     "rot_z",
     "is_rotation_matrix",
     "nearest_rotation",
+    "ATOL",
 ]
 
 
@@ -48,8 +65,8 @@ def plane_rotation(theta: ArrayLike):
     array([6.123234e-17, 1.000000e+00])
     """
     sym = is_symbolic(theta)
-    c, s = cos_sin(theta, sym)
-    return assemble([[c, -s], [s, c]], sym)
+    e = _plane(None, *cos_sin(theta, sym))
+    return assemble([list(e[:2]), list(e[2:])], sym)
 
 
 def rot_z(theta: ArrayLike):
@@ -74,9 +91,7 @@ def rot_z(theta: ArrayLike):
     >>> rot_z(np.pi / 2).round(12) @ [1, 0, 0]
     array([0., 1., 0.])
     """
-    sym = is_symbolic(theta)
-    c, s = cos_sin(theta, sym)
-    return assemble([[c, -s, 0], [s, c, 0], [0, 0, 1]], sym)
+    return _turn(2, theta)
 
 
 def rot_x(theta: ArrayLike):
@@ -101,9 +116,7 @@ def rot_x(theta: ArrayLike):
     >>> rot_x(np.pi / 2).round(12) @ [0, 1, 0]
     array([0., 0., 1.])
     """
-    sym = is_symbolic(theta)
-    c, s = cos_sin(theta, sym)
-    return assemble([[1, 0, 0], [0, c, -s], [0, s, c]], sym)
+    return _turn(0, theta)
 
 
 def rot_y(theta: ArrayLike):
@@ -131,9 +144,31 @@ def rot_y(theta: ArrayLike):
     >>> rot_y(np.pi / 2).round(12) @ [0, 0, 1]
     array([1., 0., 0.])
     """
+    return _turn(1, theta)
+
+
+def _turn(axis: int, theta):
     sym = is_symbolic(theta)
-    c, s = cos_sin(theta, sym)
-    return assemble([[c, 0, s], [0, 1, 0], [-s, 0, c]], sym)
+    e = _principal(None, axis, *cos_sin(theta, sym))
+    return assemble([list(e[0:3]), list(e[3:6]), list(e[6:9])], sym)
+
+
+def _plane(xp, c, s) -> tuple:
+    """The entries of the plane rotation with cosine c and sine s, row by row."""
+    return c, -s, s, c
+
+
+def _principal(xp, axis: int, c, s) -> tuple:
+    """The entries of the turn about axis 0 (x), 1 (y) or 2 (z), cosine c and sine s.
+
+    The constants are the integers 0 and 1, so that products of these matrices can skip
+    them (see :func:`rotations.euler._product`).
+    """
+    if axis == 0:
+        return 1, 0, 0, 0, c, -s, 0, s, c
+    if axis == 1:
+        return c, 0, s, 0, 1, 0, -s, 0, c
+    return c, -s, 0, s, c, 0, 0, 0, 1
 
 
 def _as_matrices(R: ArrayLike, name: str = "R") -> np.ndarray:
@@ -149,9 +184,12 @@ def _entries(R: ArrayLike, name: str = "R"):
     :func:`_raise_defects` then names them.
     """
     try:
-        arr = np.asarray(R, dtype=float)
+        arr = np.asarray(R)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be real numbers, got {R!r}") from exc
+        raise ValueError(f"{name} must be real numbers in a regular array, got {R!r:.80}") from exc
+    if arr.dtype.kind not in "biuf":
+        as_finite(arr, name)  # raises, naming complex numbers, symbols or strings
+    arr = arr.astype(float, copy=False)
     trailing_shape(arr, (3, 3), name)
     if arr.ndim == 2:
         return arr.ravel().tolist(), ()
@@ -160,22 +198,35 @@ def _entries(R: ArrayLike, name: str = "R"):
     return [m[:, k] for k in range(9)], shape
 
 
-def _defects(xp, r11, r12, r13, r21, r22, r23, r31, r32, r33):
-    """max |RᵀR − I| and det R, from the entries."""
-    err = xp.maxabs(
-        r11 * r11 + r21 * r21 + r31 * r31 - 1.0,
-        r12 * r12 + r22 * r22 + r32 * r32 - 1.0,
-        r13 * r13 + r23 * r23 + r33 * r33 - 1.0,
+def _gram(xp, r11, r12, r13, r21, r22, r23, r31, r32, r33) -> tuple:
+    """The six entries of RᵀR − I on and above the diagonal."""
+    return (
+        r11 * r11 + r21 * r21 + r31 * r31 - 1,
+        r12 * r12 + r22 * r22 + r32 * r32 - 1,
+        r13 * r13 + r23 * r23 + r33 * r33 - 1,
         r11 * r12 + r21 * r22 + r31 * r32,
         r11 * r13 + r21 * r23 + r31 * r33,
         r12 * r13 + r22 * r23 + r32 * r33,
     )
-    det = (
+
+
+def _det(xp, r11, r12, r13, r21, r22, r23, r31, r32, r33):
+    """det R by the first row."""
+    return (
         r11 * (r22 * r33 - r23 * r32)
         - r12 * (r21 * r33 - r23 * r31)
         + r13 * (r21 * r32 - r22 * r31)
     )
-    return err, det
+
+
+def _defects(xp, *r):
+    """max |RᵀR − I| and det R, from the entries."""
+    return xp.maxabs(*_gram(xp, *r)), _det(xp, *r)
+
+
+def _check_atol(atol) -> None:
+    if not (isinstance(atol, (int, float)) and not isinstance(atol, bool) and atol >= 0):
+        raise ValueError(f"atol must be a number >= 0, got {atol!r}")
 
 
 def _raise_defects(err, det, atol: float, R, name: str = "R") -> None:
@@ -192,7 +243,7 @@ def _raise_defects(err, det, atol: float, R, name: str = "R") -> None:
         raise ValueError(f"{name} is a reflection (det = -1), not a rotation (det = +1)")
 
 
-def is_rotation_matrix(R: ArrayLike, atol: float = 1e-9):
+def is_rotation_matrix(R: ArrayLike, atol: float = ATOL):
     r"""Whether ``R`` is a rotation: orthonormal columns and determinant +1.
 
     .. math:: R^\mathsf{T} R = I, \qquad \det R = +1
@@ -201,7 +252,8 @@ def is_rotation_matrix(R: ArrayLike, atol: float = 1e-9):
     ----------
     R : array_like, shape (..., 3, 3)
     atol : float
-        Absolute tolerance on every entry of :math:`R^\mathsf{T}R - I` and on the determinant.
+        Absolute tolerance on every entry of :math:`R^\mathsf{T}R - I` and on the determinant
+        (default :data:`ATOL`, the same as every other function's).
 
     Returns
     -------
@@ -219,6 +271,7 @@ def is_rotation_matrix(R: ArrayLike, atol: float = 1e-9):
     >>> is_rotation_matrix(np.diag([1.0, 1.0, -1.0]))  # a reflection
     False
     """
+    _check_atol(atol)
     entries, shape = _entries(_as_matrices(R))
     if shape == ():
         err, det = _defects(PY, *entries)

@@ -1,11 +1,10 @@
 """Quaternions ``a + bI + cJ + dK``, scalar first, with the Hamilton product.
 
 A :class:`Quaternion` holds four components that may be Python numbers, numpy arrays (a
-batch; they broadcast against each other) or sympy expressions. The polynomial operations
-(``+``, ``-``, ``*``, :meth:`~Quaternion.conj`, :meth:`~Quaternion.norm_squared`,
-:meth:`~Quaternion.dot` and the three matrices) use only ``+``, ``-`` and ``*`` on the
-components, so the very same code runs on sympy symbols: that is how the proofs in
-:mod:`rotations.proofs` check this module.
+batch; they broadcast against each other) or sympy expressions. Every formula is one
+kernel (a function of a namespace ``xp`` and of components) that runs unchanged on Python
+floats, on blocks of arrays and on sympy symbols: the proofs in :mod:`rotations.proofs` run
+the very kernels that compute the numbers.
 
 The unit quaternion :math:`q` stands for the active rotation :math:`v \\mapsto q v q^*` of
 column vectors, and :math:`q` and :math:`-q` stand for the same rotation.
@@ -20,31 +19,45 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._backend import (
+    ATOL,
     NP,
     PY,
+    SP,
     as_finite,
     assemble,
     blocked,
+    evaluate,
     flat,
     is_symbolic,
     sympy,
     trailing_shape,
-    unit_axis,
 )
 
 __all__ = ["Quaternion", "slerp"]
 
 
-def _hamilton(q: Quaternion, p: Quaternion) -> tuple:
+def _hamilton(xp, a1, b1, c1, d1, a2, b2, c2, d2) -> tuple:
     """Components of the Hamilton product ``q p`` (16 multiplications, 12 additions)."""
-    a1, b1, c1, d1 = q.a, q.b, q.c, q.d
-    a2, b2, c2, d2 = p.a, p.b, p.c, p.d
     return (
         a1 * a2 - b1 * b2 - c1 * c2 - d1 * d2,
         a1 * b2 + b1 * a2 + c1 * d2 - d1 * c2,
         a1 * c2 - b1 * d2 + c1 * a2 + d1 * b2,
         a1 * d2 + b1 * c2 - c1 * b2 + d1 * a2,
     )
+
+
+def _finite(q: Quaternion, what: str) -> Quaternion:
+    """Refuse a numeric result that overflowed, instead of carrying inf into the next call."""
+    if not q.symbolic:
+        comps = q.components()
+        ok = (all(map(math.isfinite, comps)) if type(q.a) is float
+              else all(np.isfinite(x).all() for x in comps))  # fmt: skip
+        if not ok:
+            raise ValueError(
+                f"{what} overflows the floating-point range (its components exceed about "
+                "1.8e308); normalise the quaternions first"
+            )
+    return q
 
 
 def _nonzero(n2, what: str) -> None:
@@ -96,7 +109,7 @@ class Quaternion:
         self.symbolic = is_symbolic(*comps)
         if self.symbolic:
             a, b, c, d = (sympy().sympify(x) for x in comps)
-        elif all(isinstance(x, (int, float)) for x in comps):
+        elif all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in comps):
             a, b, c, d = (float(x) for x in comps)
             if not all(map(math.isfinite, (a, b, c, d))):
                 raise ValueError(
@@ -114,7 +127,8 @@ class Quaternion:
             if shape == ():
                 a, b, c, d = (float(x) for x in arrs)
             else:
-                a, b, c, d = (x if x.shape == shape else np.broadcast_to(x, shape) for x in arrs)
+                # copies: a later change to the caller's array must not change q
+                a, b, c, d = (np.array(np.broadcast_to(x, shape)) for x in arrs)
         self.a, self.b, self.c, self.d = a, b, c, d
 
     @classmethod
@@ -205,7 +219,8 @@ class Quaternion:
     def __mul__(self, other: Any) -> Quaternion:
         """The Hamilton product ``q * p``, or scalar multiplication ``q * s``."""
         if isinstance(other, Quaternion):
-            return Quaternion._new(*_hamilton(self, other), self.symbolic or other.symbolic)
+            prod = _hamilton(None, *self.components(), *other.components())
+            return _finite(Quaternion._new(*prod, self.symbolic or other.symbolic), "q * p")
         return self._scaled(other)
 
     def __rmul__(self, other: Any) -> Quaternion:
@@ -216,7 +231,9 @@ class Quaternion:
             return Quaternion(*(s * x for x in self.components()))
         if not self.symbolic:
             s = as_finite(s, "scalar")
-        return self._like(s * self.a, s * self.b, s * self.c, s * self.d)
+            if s.ndim == 0:
+                s = float(s)
+        return _finite(self._like(s * self.a, s * self.b, s * self.c, s * self.d), "s * q")
 
     def __truediv__(self, s: Any) -> Quaternion:
         """Division by a nonzero scalar."""
@@ -240,6 +257,11 @@ class Quaternion:
 
     __hash__ = None
 
+    def __bool__(self) -> bool:
+        raise TypeError(
+            "the truth value of a quaternion is ambiguous; compare with == or test q.norm() != 0"
+        )
+
     def conj(self) -> Quaternion:
         r"""The conjugate :math:`q^* = (a, -b, -c, -d)`.
 
@@ -254,7 +276,12 @@ class Quaternion:
         >>> Quaternion(1, 2, 3, 4).dot(Quaternion(1, 1, 1, 1))
         10.0
         """
-        return _scalar(self.a * p.a + self.b * p.b + self.c * p.c + self.d * p.d)
+        if not isinstance(p, Quaternion):
+            raise TypeError(f"dot() takes a Quaternion, got {type(p).__name__}")
+        out = self.a * p.a + self.b * p.b + self.c * p.c + self.d * p.d
+        if not (self.symbolic or p.symbolic) and not np.all(np.isfinite(out)):
+            raise ValueError("q · p overflows the floating-point range; normalise the quaternions")
+        return _scalar(out)
 
     def norm_squared(self):
         r""":math:`|q|^2 = a^2 + b^2 + c^2 + d^2 = q \cdot q`.
@@ -265,13 +292,16 @@ class Quaternion:
         return self.dot(self)
 
     def norm(self):
-        r"""The norm :math:`|q| = \sqrt{a^2 + b^2 + c^2 + d^2}`.
+        r"""The norm :math:`|q| = \sqrt{a^2 + b^2 + c^2 + d^2}`, without overflow or underflow.
 
         >>> Quaternion(0, 3, 0, 4).norm()
         5.0
+        >>> Quaternion(0, 3e300, 0, 4e300).norm()
+        5e+300
         """
-        n2 = self.norm_squared()
-        return sympy().sqrt(n2) if self.symbolic else _scalar(np.sqrt(n2))
+        if self.symbolic:
+            return SP.sqrt(self.norm_squared())
+        return _scalar(self._evaluate(_norm, 1)[0])
 
     def inverse(self) -> Quaternion:
         r"""The inverse :math:`q^{-1} = q^* / |q|^2`, so that :math:`q q^{-1} = q^{-1} q = 1`.
@@ -279,27 +309,28 @@ class Quaternion:
         Raises
         ------
         ValueError
-            For the zero quaternion (or a batch containing it).
+            For the zero quaternion (or a batch containing it), or an inverse beyond the
+            floating-point range.
 
         Examples
         --------
         >>> Quaternion(0, 2, 0, 0).inverse()
         Quaternion(0.0, -0.5, 0.0, 0.0)
         """
-        n2 = self.norm_squared()
-        _nonzero(n2, "inverse")
-        c = self.conj()
-        return c._like(c.a / n2, c.b / n2, c.c / n2, c.d / n2)
+        return _finite(self._like(*self._evaluate(_inverse, 4)), "the inverse of q")
 
     def normalized(self) -> Quaternion:
-        r"""The unit quaternion :math:`q / |q|`.
+        r"""The unit quaternion :math:`q / |q|`, for any nonzero :math:`q`.
 
         >>> Quaternion(0, 3, 0, 4).normalized()
         Quaternion(0.0, 0.6, 0.0, 0.8)
         """
-        _nonzero(self.norm_squared(), "direction (cannot normalise it)")
-        n = self.norm()
-        return self._like(self.a / n, self.b / n, self.c / n, self.d / n)
+        return self._like(*self._evaluate(_normalized, 4))
+
+    def _evaluate(self, kernel, count: int) -> tuple:
+        """``kernel`` on the components: floats, symbols, or a batch (one array per entry)."""
+        out = evaluate(kernel, self.components(), self.shape, count, symbolic=self.symbolic)
+        return tuple(out) if self.symbolic or self.shape == () else tuple(out[:count])
 
     # --- the matrices of the notes -----------------------------------------------------
     def left_matrix(self):
@@ -391,7 +422,11 @@ class Quaternion:
         r"""The rotation matrix of :math:`q / |q|`, that is :math:`R(q) / |q|^2`.
 
         :math:`R(q)` is the lower-right block of :meth:`conjugation_matrix`; dividing by
-        :math:`|q|^2` makes any nonzero :math:`q` give a rotation.
+        :math:`|q|^2` makes any nonzero :math:`q` give a rotation. The kernel computes it as
+        :math:`I - \tfrac{2}{|q|^2}(\ldots)` with the products of the components, on
+        floats, arrays and symbols alike; the catalogue proves it equals the block over
+        :math:`|q|^2`. Components of any magnitude work (they are rescaled by a power of
+        two when :math:`|q|^2` would overflow or underflow).
 
         Returns
         -------
@@ -411,21 +446,23 @@ class Quaternion:
                [ 1.,  0.,  0.],
                [ 0.,  0.,  1.]])
         """
-        if type(self.a) is float:  # a single quaternion: Python floats, no array overhead
-            return np.array(_matrix_entries(self.a, self.b, self.c, self.d)).reshape(3, 3)
         if self.symbolic:
-            n2 = self.norm_squared()
-            _nonzero(n2, "rotation matrix")
-            return self.conjugation_matrix()[1:, 1:] / n2
+            return assemble(_rows(_matrix_entries(SP, *self.components())), True)
+        if self.shape == ():  # a single quaternion: Python floats, no array overhead
+            return np.array(_matrix_entries(PY, *self.components())).reshape(3, 3)
         comps = [flat(x, self.shape) for x in self.components()]
-        return blocked(_matrix_entries, comps, 9, False, self.shape, (3, 3))
+        return blocked(lambda *x: _matrix_entries(NP, *x), comps, 9, False, self.shape, (3, 3))
 
     def rotate(self, v: ArrayLike):
         r"""Rotate vectors by the rotation :math:`q` stands for: :math:`v \mapsto q v q^* / |q|^2`.
 
+        Computed as :math:`v + 2 a\, t + 2\, \vec q \times t` with
+        :math:`t = \vec q \times v / |q|^2` (the kernel ``_rotated``; the catalogue proves it
+        equals the vector part of :math:`q v q^* / |q|^2`).
+
         Parameters
         ----------
-        v : array_like, shape (..., 3)
+        v : array_like, shape (..., 3), or 3 sympy expressions
             Broadcasts against the batch shape of ``q``.
 
         Returns
@@ -438,16 +475,20 @@ class Quaternion:
         array([0., 1., 0.])
         """
         if self.symbolic or is_symbolic(v):
-            return sympy().Matrix(self.to_matrix()) * sympy().Matrix(list(v))
+            x = [sympy().sympify(e) for e in v]
+            if len(x) != 3:
+                raise ValueError(f"v must have 3 components, got {len(x)}")
+            comps = [sympy().sympify(e) for e in self.components()]
+            return sympy().Matrix(_rotated(SP, *comps, *x))
         x = as_finite(v, "v")
         trailing_shape(x, (3,), "v")
         if self.shape == () and x.ndim == 1:
-            return np.array(_rotated(*self.components(), *x.tolist()))
+            return np.array(_rotated(PY, *self.components(), *x.tolist()))
         shape = np.broadcast_shapes(self.shape, x.shape[:-1])
         ins = [flat(c, shape) for c in self.components()] + [
             flat(x[..., k], shape) for k in range(3)
         ]
-        return blocked(_rotated, ins, 3, False, shape)
+        return blocked(lambda *y: _rotated(NP, *y), ins, 3, False, shape)
 
     def to_axis_angle(self):
         r"""Axis and angle of the rotation, read off the components as in the notes.
@@ -460,12 +501,18 @@ class Quaternion:
 
         :math:`-q` gives :math:`-n` and :math:`2\pi - \theta`: the same rotation. For the
         identity (:math:`\vec q = 0`) the axis is not defined and the x axis is returned.
-        A non-unit :math:`q` is normalised first.
+        A non-unit :math:`q` gives the axis and angle of :math:`q / |q|`; the catalogue
+        proves ``from_axis_angle(*q.to_axis_angle()) == q / |q|`` for every nonzero q.
 
         Returns
         -------
-        axis : ndarray, shape (..., 3)
-        angle : ndarray, shape (...)
+        axis : ndarray, shape (..., 3), or a sympy.Matrix (a column)
+        angle : ndarray, shape (...), or a sympy expression
+
+        Raises
+        ------
+        ValueError
+            For the zero quaternion.
 
         Examples
         --------
@@ -474,25 +521,25 @@ class Quaternion:
         (array([ 0.,  0., -1.]), 3.141592654)
         """
         if self.symbolic:
-            raise ValueError("to_axis_angle() needs numeric components")
-        u = self.normalized()
-        vec = np.stack(np.broadcast_arrays(u.b, u.c, u.d), axis=-1)
-        s = np.sqrt(np.einsum("...i,...i->...", vec, vec))
-        angle = 2.0 * np.arctan2(s, u.a)
-        safe = np.where(s > 0, s, 1.0)[..., None]
-        axis = np.where(s[..., None] > 0, vec / safe, np.array([1.0, 0.0, 0.0]))
-        return axis + 0.0, angle
+            *n, theta = _axis_angle(SP, *self.components())
+            return sympy().Matrix(n), theta
+        if self.shape == ():
+            *n, theta = _axis_angle(PY, *self.components())
+            return np.array(n) + 0.0, theta
+        comps = [flat(c, self.shape) for c in self.components()]
+        out = blocked(lambda *x: _axis_angle(NP, *x), comps, 4, False, self.shape)
+        return out[..., :3] + 0.0, np.ascontiguousarray(out[..., 3])
 
     @classmethod
     def from_axis_angle(cls, axis: ArrayLike, angle: ArrayLike) -> Quaternion:
         r"""The unit quaternion of the turn by ``angle`` about ``axis`` (right-hand rule).
 
-        .. math:: q = \bigl(\cos(\theta/2),\ \sin(\theta/2)\, n\bigr)
+        .. math:: q = \bigl(\cos(\theta/2),\ \sin(\theta/2)\, n\bigr), \qquad n = w / |w|
 
         Parameters
         ----------
         axis : array_like, shape (..., 3), or 3 sympy expressions
-            Any nonzero vector; it is normalised.
+            Any nonzero vector ``w``; it is normalised (without overflow or underflow).
         angle : array_like, shape (...), or sympy expression
             Radians.
 
@@ -501,18 +548,21 @@ class Quaternion:
         >>> Quaternion.from_axis_angle([0, 0, 2], np.pi)
         Quaternion(6.123233995736766e-17, 0.0, 0.0, 1.0)
         """
-        sym = is_symbolic(axis, angle)
-        n1, n2, n3 = unit_axis(axis, sym)
-        if sym:
-            half = sympy().sympify(angle) / 2
-            c, s = sympy().cos(half), sympy().sin(half)
-        else:
-            half = as_finite(angle, "angle") / 2.0
-            c, s = np.cos(half), np.sin(half)
-        return cls(c, s * n1, s * n2, s * n3)
+        if is_symbolic(axis, angle):
+            w = _symbolic_vector(axis, "axis")
+            return cls._new(*_from_axis_angle(SP, *w, sympy().sympify(angle)), True)
+        w = as_finite(axis, "axis")
+        trailing_shape(w, (3,), "axis")
+        theta = as_finite(angle, "angle")
+        if w.ndim == 1 and theta.ndim == 0:
+            return cls._new(*_from_axis_angle(PY, *w.tolist(), float(theta)), False)
+        shape = np.broadcast_shapes(w.shape[:-1], theta.shape)
+        ins = [flat(w[..., k], shape) for k in range(3)] + [flat(theta, shape)]
+        out = blocked(lambda *x: _from_axis_angle(NP, *x), ins, 4, True, shape)
+        return cls._new(out[0], out[1], out[2], out[3], False)
 
     @classmethod
-    def from_matrix(cls, R: ArrayLike, atol: float = 1e-6) -> Quaternion:
+    def from_matrix(cls, R: ArrayLike, atol: float = ATOL) -> Quaternion:
         r"""The unit quaternion of a rotation matrix, robust at every angle.
 
         From :math:`R = R(q)` with :math:`|q| = 1` the notes read off
@@ -524,22 +574,30 @@ class Quaternion:
             4ab = r_{32} - r_{23}, \quad 4ac = r_{13} - r_{31}, \quad 4ad = r_{21} - r_{12},\\
             4bc = r_{12} + r_{21}, \quad 4bd = r_{13} + r_{31}, \quad 4cd = r_{23} + r_{32}.
 
-        As Shepperd's method does, the largest of the four squares is taken (it is at
-        least 1/4, so nothing cancels), and the three products containing that component
-        give the rest. The sign is made canonical: :math:`a \ge 0`, ties broken on
-        :math:`b`, then :math:`c`, then :math:`d`; no component is ``-0.0``.
+        As Shepperd's method does, the column of :math:`4 q q^\mathsf{T}` with the largest
+        diagonal entry is taken (that entry is at least 1, so nothing cancels) and
+        normalised. The sign is made canonical: :math:`a \ge 0`, ties broken on
+        :math:`b`, then :math:`c`, then :math:`d`; no component is ``-0.0``. The catalogue
+        proves that each of the four branches returns :math:`\pm q` for
+        :math:`R = R(q)`.
+
+        A matrix that is a rotation only to within ``atol`` is used as it is (not
+        projected first): the result is the normalised column, the unit quaternion whose
+        matrix is nearest to ``R`` to first order. Use :func:`~rotations.nearest_rotation`
+        to project a matrix explicitly.
 
         Parameters
         ----------
         R : array_like, shape (..., 3, 3)
         atol : float
-            Tolerance of the check that ``R`` is a rotation.
+            Tolerance of the check that ``R`` is a rotation (every entry of
+            :math:`R^\mathsf{T}R - I`); the default accepts float32 rotations.
 
         Raises
         ------
         ValueError
             For a wrong shape, non-finite entries, a non-orthogonal matrix (use
-            :func:`~rotations.nearest_rotation`) or a reflection.
+            :func:`~rotations.nearest_rotation`), a reflection, or a negative ``atol``.
 
         Examples
         --------
@@ -548,23 +606,30 @@ class Quaternion:
         >>> Quaternion.from_matrix(np.diag([1.0, -1.0, -1.0]))
         Quaternion(0.0, 1.0, 0.0, 0.0)
         """
-        from .matrices import _entries, _raise_defects
+        from .matrices import _check_atol, _defects, _entries, _raise_defects
 
+        if is_symbolic(R):
+            raise ValueError(
+                "from_matrix needs numbers: its branch (the largest diagonal entry of 4 q qᵀ) "
+                "is not decided by symbols; rotations.proofs proves each branch"
+            )
+        _check_atol(atol)
         entries, shape = _entries(R)
         if shape == ():
-            *q, err, det = _shepperd(PY, *entries)
+            err, det = _defects(PY, *entries)
             _raise_defects(err, det, atol, R)
-            return cls._new(*q, False)
+            return cls._new(*(x + 0.0 for x in _canonical(PY, *_shepperd(PY, *entries))), False)
         stats = []  # per block: worst orthogonality error, least determinant
 
         def kernel(*r):
-            *q, err, det = _shepperd(NP, *r)
+            err, det = _defects(NP, *r)
             stats.append((np.max(err), np.min(det)))
-            return q
+            return [x + 0.0 for x in _canonical(NP, *_shepperd(NP, *r))]
 
         out = blocked(kernel, entries, 4, True, shape)
-        err, det = np.array(stats).T
-        _raise_defects(np.max(err), np.min(det), atol, R)
+        if stats:
+            err, det = np.array(stats).T
+            _raise_defects(np.max(err), np.min(det), atol, R)
         return cls._new(out[0], out[1], out[2], out[3], False)
 
     # --- display -------------------------------------------------------------------
@@ -594,14 +659,16 @@ class Quaternion:
 def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -> Quaternion:
     r"""Spherical linear interpolation between the rotations ``q0`` (t = 0) and ``q1`` (t = 1).
 
-    With :math:`\Omega` the angle between the unit quaternions on the 3-sphere,
+    With :math:`\Omega` the angle between the unit quaternions on the 3-sphere
+    (:math:`\cos\Omega = q_0 \cdot q_1`),
 
     .. math:: \operatorname{slerp}(q_0, q_1; t) = \frac{\sin((1-t)\Omega)}{\sin\Omega}\, q_0
               + \frac{\sin(t\Omega)}{\sin\Omega}\, q_1 ,
 
     which turns at constant angular speed. :math:`\Omega` is computed as
     :math:`2\operatorname{atan2}(|q_1 - q_0|, |q_1 + q_0|)`, accurate at every angle, and
-    for :math:`\Omega` below 1e-9 the normalised linear blend is used instead.
+    for :math:`\Omega` below 1e-9 the normalised linear blend is used instead. The
+    catalogue proves both branches and the angle on the kernel ``_slerp`` itself.
 
     Parameters
     ----------
@@ -628,91 +695,202 @@ def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -
     """
     if not (isinstance(q0, Quaternion) and isinstance(q1, Quaternion)):
         raise TypeError("slerp takes two Quaternion objects")
-    if q0.symbolic or q1.symbolic:
-        raise ValueError("slerp needs numeric quaternions")
+    if q0.symbolic or q1.symbolic or is_symbolic(t):
+        raise ValueError(
+            "slerp needs numbers: its branches (short way, small angle) are not decided by "
+            "symbols; rotations.proofs proves each branch of the kernel"
+        )
     t = as_finite(t, "t")
     comps = (*q0.components(), *q1.components())
     shape = np.broadcast_shapes(q0.shape, q1.shape, t.shape)
+    kernel = _slerp if shortest else _slerp_long
     if shape == ():
-        return Quaternion._new(*_slerp(PY, shortest, *comps, float(t)), False)
+        return Quaternion._new(*kernel(PY, *comps, float(t)), False)
     ins = [flat(x, shape) for x in (*comps, t)]
-    out = blocked(lambda *x: _slerp(NP, shortest, *x), ins, 4, True, shape)
+    out = blocked(lambda *x: kernel(NP, *x), ins, 4, True, shape)
     return Quaternion._new(out[0], out[1], out[2], out[3], False)
 
 
-# --- kernels: one formula, for Python floats (PY) and for blocks of arrays (NP) -------------
+def _symbolic_vector(v, name: str) -> list:
+    """Three sympy expressions, or a ValueError naming the length."""
+    x = [sympy().sympify(e) for e in v]
+    if len(x) != 3:
+        raise ValueError(f"{name} must have 3 components, got {len(x)}")
+    return x
 
 
-def _matrix_entries(a, b, c, d) -> tuple:
+def _rows(entries) -> list:
+    return [list(entries[0:3]), list(entries[3:6]), list(entries[6:9])]
+
+
+# --- kernels: one formula each, for floats (PY), blocks of arrays (NP) and symbols (SP) ---
+
+
+def _nonzero(n2, what: str) -> None:
+    """Refuse a zero norm, the one case with no inverse, unit or rotation."""
+    if type(n2) is float:
+        bad = n2 == 0.0
+    else:
+        bad = not n2.all() if isinstance(n2, np.ndarray) else n2 == 0
+    if bad:
+        raise ValueError(f"the zero quaternion has no {what}; expected a nonzero quaternion")
+
+
+def _squares(*x):
+    """x₁² + x₂² + …"""
+    total = x[0] * x[0]
+    for v in x[1:]:
+        total = total + v * v
+    return total
+
+
+def _scaled(xp, *x) -> tuple:
+    """``(f, f x₁, f x₂, …, |f x|²)`` with f = 1, or a power of two where |x|² would leave
+    the floating-point range (never on symbols)."""
+    n2 = _squares(*x)
+    if not xp.out_of_range(n2):
+        return (1, *x, n2)
+    f, *y = xp.rescale(*x)
+    return (f, *y, _squares(*y))
+
+
+def _norm(xp, a, b, c, d) -> tuple:
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
+    return (xp.sqrt(n2) / f,)
+
+
+def _inverse(xp, a, b, c, d) -> tuple:
+    """q* / |q|² (computed on f q: q⁻¹ = f (f q)* / |f q|²)."""
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
+    _nonzero(n2, "inverse")
+    s = f / n2
+    return a * s, -b * s, -c * s, -d * s
+
+
+def _normalized(xp, a, b, c, d) -> tuple:
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
+    _nonzero(n2, "direction (cannot normalise it)")
+    n = xp.sqrt(n2)
+    return a / n, b / n, c / n, d / n
+
+
+def _matrix_entries(xp, a, b, c, d) -> tuple:
     """The nine entries of R(q) / |q|², row by row."""
-    n2 = a * a + b * b + c * c + d * d
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
     _nonzero(n2, "rotation matrix")
-    s = 2.0 / n2
+    s = 2 / n2
     bs, cs, ds = b * s, c * s, d * s
     ab, ac, ad = a * bs, a * cs, a * ds
     bb, bc, bd = b * bs, b * cs, b * ds
     cc, cd, dd = c * cs, c * ds, d * ds
-    return (1.0 - (cc + dd), bc - ad, bd + ac,
-            bc + ad, 1.0 - (bb + dd), cd - ab,
-            bd - ac, cd + ab, 1.0 - (bb + cc))  # fmt: skip
+    return (1 - (cc + dd), bc - ad, bd + ac,
+            bc + ad, 1 - (bb + dd), cd - ab,
+            bd - ac, cd + ab, 1 - (bb + cc))  # fmt: skip
 
 
-def _rotated(a, b, c, d, x0, x1, x2) -> tuple:
+def _rotated(xp, a, b, c, d, x0, x1, x2) -> tuple:
     """q v q* / |q|² as v + a t + u × t with t = 2 u × v / |q|²: 21 multiplications."""
-    n2 = a * a + b * b + c * c + d * d
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
     _nonzero(n2, "rotation")
-    s = 2.0 / n2
+    s = 2 / n2
     t0, t1, t2 = s * (c * x2 - d * x1), s * (d * x0 - b * x2), s * (b * x1 - c * x0)
     return (x0 + a * t0 + (c * t2 - d * t1),
             x1 + a * t1 + (d * t0 - b * t2),
             x2 + a * t2 + (b * t1 - c * t0))  # fmt: skip
 
 
-def _shepperd(xp, r11, r12, r13, r21, r22, r23, r31, r32, r33) -> tuple:
-    """Unit quaternion of R by the largest of the four squares, with R's defects.
+def _axis_angle(xp, a, b, c, d, identity=None) -> tuple:
+    """``(n₁, n₂, n₃, θ)`` with n = q⃗/|q⃗| and θ = 2 atan2(|q⃗|, a).
 
-    Returns ``(a, b, c, d, orthogonality error, determinant)``.
+    Branch ``identity``: q⃗ = 0, where the axis is not defined and (1, 0, 0) is returned.
     """
-    from .matrices import _defects
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
+    _nonzero(n2, "rotation")
+    s = xp.sqrt(b * b + c * c + d * d)
+    if identity is None:
+        identity = s == 0
+    safe = xp.where(identity, 1, s)
+    n1 = xp.where(identity, 1, b / safe)
+    n2_, n3 = xp.where(identity, 0, c / safe), xp.where(identity, 0, d / safe)
+    return n1, n2_, n3, 2 * xp.atan2(s, a)
 
-    t0, t1 = 1.0 + r11 + r22 + r33, 1.0 + r11 - r22 - r33
-    t2, t3 = 1.0 - r11 + r22 - r33, 1.0 - r11 - r22 + r33
+
+def _from_axis_angle(xp, w1, w2, w3, theta) -> tuple:
+    """(cos θ/2, sin θ/2 · w/|w|)."""
+    f, w1, w2, w3, n2 = _scaled(xp, w1, w2, w3)
+    if xp.any(n2 == 0):
+        raise ValueError("axis has zero length; expected a nonzero 3-vector")
+    half = theta / 2
+    s = xp.sin(half) / xp.sqrt(n2)
+    return xp.cos(half), s * w1, s * w2, s * w3
+
+
+def _shepperd(xp, r11, r12, r13, r21, r22, r23, r31, r32, r33, k=None) -> tuple:
+    """Column ``k`` of 4 q qᵀ, normalised: ±q for R = R(q).
+
+    ``k`` is the branch, the largest diagonal entry 4a², 4b², 4c² or 4d² (decided here
+    for numbers; a proof names it).
+    """
+    t0, t1 = 1 + r11 + r22 + r33, 1 + r11 - r22 - r33
+    t2, t3 = 1 - r11 + r22 - r33, 1 - r11 - r22 + r33
     ab, ac, ad = r32 - r23, r13 - r31, r21 - r12
     bc, bd, cd = r12 + r21, r13 + r31, r23 + r32
-    # column k of the symmetric matrix 4 q qᵀ, for k the largest diagonal entry
-    k = xp.argmax(t0, t1, t2, t3)
+    if k is None:
+        k = xp.argmax(t0, t1, t2, t3)
     a = xp.choose(k, (t0, ab, ac, ad))
     b = xp.choose(k, (ab, t1, bc, bd))
     c = xp.choose(k, (ac, bc, t2, cd))
     d = xp.choose(k, (ad, bd, cd, t3))
     n = xp.sqrt(a * a + b * b + c * c + d * d)
-    flip = (a < 0) | (a == 0) & ((b < 0) | (b == 0) & ((c < 0) | (c == 0) & (d < 0)))
-    n = xp.where(flip, -n, n)
-    err, det = _defects(xp, r11, r12, r13, r21, r22, r23, r31, r32, r33)
-    return a / n + 0.0, b / n + 0.0, c / n + 0.0, d / n + 0.0, err, det
+    return a / n, b / n, c / n, d / n
 
 
-def _slerp(xp, shortest, a0, b0, c0, d0, a1, b1, c1, d1, t) -> tuple:
-    n0 = xp.sqrt(a0 * a0 + b0 * b0 + c0 * c0 + d0 * d0)
-    n1 = xp.sqrt(a1 * a1 + b1 * b1 + c1 * c1 + d1 * d1)
-    _nonzero(n0, "direction (cannot interpolate from it)")
-    _nonzero(n1, "direction (cannot interpolate to it)")
-    a0, b0, c0, d0 = a0 / n0, b0 / n0, c0 / n0, d0 / n0
-    a1, b1, c1, d1 = a1 / n1, b1 / n1, c1 / n1, d1 / n1
-    if shortest:
-        sign = xp.where(a0 * a1 + b0 * b1 + c0 * c1 + d0 * d1 < 0, -1.0, 1.0)
-        a1, b1, c1, d1 = a1 * sign, b1 * sign, c1 * sign, d1 * sign
+def _canonical(xp, a, b, c, d, flip=None) -> tuple:
+    """The sign of q with a ≥ 0, ties broken on b, then c, then d (branch ``flip``: −q)."""
+    if flip is None:
+        flip = (a < 0) | (a == 0) & ((b < 0) | (b == 0) & ((c < 0) | (c == 0) & (d < 0)))
+    return (
+        xp.where(flip, -a, a),
+        xp.where(flip, -b, b),
+        xp.where(flip, -c, c),
+        xp.where(flip, -d, d),
+    )
+
+
+def _slerp_angle(xp, a0, b0, c0, d0, a1, b1, c1, d1) -> tuple:
+    """Ω = 2 atan2(|q₁ − q₀|, |q₁ + q₀|) of two unit quaternions, and |q₁ + q₀|."""
     da, db, dc, dd = a1 - a0, b1 - b0, c1 - c0, d1 - d0
     sa, sb, sc, sd = a1 + a0, b1 + b0, c1 + c0, d1 + d0
-    summ = xp.sqrt(sa * sa + sb * sb + sc * sc + sd * sd)
-    if xp.any(summ <= 1e-12):
-        raise ValueError("slerp between q and -q with shortest=False: the path is not defined")
-    omega = 2.0 * xp.atan2(xp.sqrt(da * da + db * db + dc * dc + dd * dd), summ)
-    small = omega < 1e-9
-    s = xp.sin(xp.where(small, 1.0, omega))
-    w0 = xp.where(small, 1.0 - t, xp.sin((1.0 - t) * omega) / s)
+    plus = xp.sqrt(sa * sa + sb * sb + sc * sc + sd * sd)
+    return 2 * xp.atan2(xp.sqrt(da * da + db * db + dc * dc + dd * dd), plus), plus
+
+
+def _slerp_weights(xp, omega, t, small=None) -> tuple:
+    """sin((1 − t)Ω)/sin Ω and sin(tΩ)/sin Ω; branch ``small`` (Ω < 1e-9): 1 − t and t."""
+    if small is None:
+        small = omega < 1e-9
+    s = xp.sin(xp.where(small, 1, omega))
+    w0 = xp.where(small, 1 - t, xp.sin((1 - t) * omega) / s)
     w1 = xp.where(small, t, xp.sin(t * omega) / s)
+    return w0, w1, small
+
+
+def _slerp(xp, a0, b0, c0, d0, a1, b1, c1, d1, t, flip=None, small=None, longway=False):
+    """The slerp of q₀, q₁ (normalised) at t; branch ``flip``: q₁ → −q₁ (the short way)."""
+    a0, b0, c0, d0 = _normalized(xp, a0, b0, c0, d0)
+    a1, b1, c1, d1 = _normalized(xp, a1, b1, c1, d1)
+    if flip is None:
+        flip = False if longway else a0 * a1 + b0 * b1 + c0 * c1 + d0 * d1 < 0
+    a1, b1, c1, d1 = _canonical(xp, a1, b1, c1, d1, flip)
+    omega, plus = _slerp_angle(xp, a0, b0, c0, d0, a1, b1, c1, d1)
+    if longway and xp.any(plus <= 1e-12):
+        raise ValueError("slerp between q and -q with shortest=False: the path is not defined")
+    w0, w1, small = _slerp_weights(xp, omega, t, small)
     a, b, c, d = w0 * a0 + w1 * a1, w0 * b0 + w1 * b1, w0 * c0 + w1 * c1, w0 * d0 + w1 * d1
     # the linear blend of two nearly equal unit quaternions is renormalised
-    n = xp.where(small, xp.sqrt(a * a + b * b + c * c + d * d), 1.0)
+    n = xp.where(small, xp.sqrt(a * a + b * b + c * c + d * d), 1)
     return a / n, b / n, c / n, d / n
+
+
+def _slerp_long(xp, *args):
+    return _slerp(xp, *args, longway=True)

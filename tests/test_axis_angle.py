@@ -69,7 +69,8 @@ def test_symbolic_rodrigues():
     assert np.allclose(
         np.array(M.subs(vals), dtype=float), rot.axis_angle_to_matrix([1, -2, 0.5], 0.3)
     )
-    assert rot.axis_angle_to_matrix([0, 0, 1], t) == rot.rot_z(t)
+    # the kernel works from the half angle: equal to R_z(t) after the double-angle formulas
+    assert sp.simplify(rot.axis_angle_to_matrix([0, 0, 1], t) - rot.rot_z(t)) == sp.zeros(3)
 
 
 @pytest.mark.parametrize(
@@ -83,7 +84,7 @@ def test_symbolic_rodrigues():
         (lambda: rot.axis_angle_to_matrix([0, 0, sp.Integer(0)], 1), "zero length"),
         (lambda: rot.matrix_to_axis_angle(np.diag([-1.0, 1, 1])), "reflection"),
         (lambda: rot.matrix_to_axis_angle(np.zeros((2, 2))), "shape"),
-        (lambda: rot.matrix_to_axis_angle(sp.eye(3)), "numeric"),
+        (lambda: rot.matrix_to_axis_angle(sp.eye(3)), "needs numbers"),
     ],
 )
 def test_bad_input(call, message):

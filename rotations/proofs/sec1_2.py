@@ -7,6 +7,8 @@ from ._core import identity, rows_and_columns
 
 S = "1.2"
 theta = sp.Symbol("theta")
+# the kernel works from sin(θ/2) and cos(θ/2): θ = 2u makes every angle a multiple of u
+HALF = {theta: 2 * sp.Symbol("u")}
 W = sp.Matrix(sp.symbols("w1 w2 w3"))  # any nonzero axis; the library normalises it
 
 
@@ -31,7 +33,8 @@ def _():
     "1.2-rodrigues-principal",
     S,
     r"\text{Rodrigues about } e_x, e_y, e_z \text{ gives } R_x, R_y, R_z",
-    "expand",
+    "trig",
+    subs=HALF,
 )
 def _():
     return [
@@ -46,6 +49,7 @@ def _():
     r"\texttt{axis\_angle\_to\_matrix}(n, \theta) = I + \sin\theta\,[n]_\times "
     r"+ (1 - \cos\theta)[n]_\times^2",
     "trig",
+    subs=HALF,
 )
 def _():
     n = unit(W)
@@ -60,6 +64,7 @@ def _():
     S,
     r"R v = (n \cdot v) n + \cos\theta\,(v - (n \cdot v) n) + \sin\theta\,(n \times v)",
     "trig",
+    subs=HALF,
 )
 def _():
     n = unit(W)
@@ -74,17 +79,18 @@ def _():
     S,
     r"R(n, \theta)^\mathsf{T} R(n, \theta) = I,\ \det R(n, \theta) = 1",
     "trig",
+    subs=HALF,
 )
 def _():
     return rows_and_columns(axis_angle_to_matrix(list(W), theta))
 
 
-@identity("1.2-axis-eigenvector", S, r"R(n, \theta)\, n = n", "trig")
+@identity("1.2-axis-eigenvector", S, r"R(n, \theta)\, n = n", "trig", subs=HALF)
 def _():
     return axis_angle_to_matrix(list(W), theta) * W - W
 
 
-@identity("1.2-trace", S, r"\operatorname{tr} R(n, \theta) = 1 + 2\cos\theta", "trig")
+@identity("1.2-trace", S, r"\operatorname{tr} R(n, \theta) = 1 + 2\cos\theta", "trig", subs=HALF)
 def _():
     return axis_angle_to_matrix(list(W), theta).trace() - (1 + 2 * sp.cos(theta))
 
@@ -94,6 +100,7 @@ def _():
     S,
     r"R - R^\mathsf{T} = 2\sin\theta\,[n]_\times",
     "trig",
+    subs=HALF,
 )
 def _():
     R = axis_angle_to_matrix(list(W), theta)

@@ -137,7 +137,8 @@ def _():
 
 @identity("2.1-inverse", S, r"q q^{-1} = q^{-1} q = 1", "cancel")
 def _():
-    return (q * q.inverse() - Quaternion.identity(), q.inverse() * q - Quaternion.identity())
+    one = Quaternion(sp.Integer(1), 0, 0, 0)
+    return (q * q.inverse() - one, q.inverse() * q - one)
 
 
 @identity(
