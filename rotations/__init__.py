@@ -27,6 +27,9 @@ array([0., 1., 0.])
 
 from .axis_angle import axis_angle_to_matrix, matrix_to_axis_angle
 from .euler import SEQUENCES, GimbalLockWarning, euler_to_matrix, matrix_to_euler
+from .expmap import angle_between, matrix_to_rotvec, rotvec_to_matrix
+from .kinematics import integrate_angular_velocity, interpolate
+from .many import align_vectors, mean
 from .matrices import is_rotation_matrix, nearest_rotation, plane_rotation, rot_x, rot_y, rot_z
 from .quaternion import Quaternion, slerp
 
@@ -36,15 +39,22 @@ __all__ = [
     "GimbalLockWarning",
     "Quaternion",
     "SEQUENCES",
+    "align_vectors",
+    "angle_between",
     "axis_angle_to_matrix",
     "euler_to_matrix",
+    "integrate_angular_velocity",
+    "interpolate",
     "is_rotation_matrix",
     "matrix_to_axis_angle",
     "matrix_to_euler",
+    "matrix_to_rotvec",
+    "mean",
     "nearest_rotation",
     "plane_rotation",
     "rot_x",
     "rot_y",
     "rot_z",
+    "rotvec_to_matrix",
     "slerp",
 ]
