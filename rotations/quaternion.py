@@ -632,6 +632,107 @@ class Quaternion:
             _raise_defects(np.max(err), np.min(det), atol, R)
         return cls._new(out[0], out[1], out[2], out[3], False)
 
+    # --- the exponential map: thin methods over rotations.expmap and rotations.many -----
+    def exp(self) -> Quaternion:
+        r"""The exponential :math:`e^a \bigl(\cos|\vec q|,\ \sin|\vec q|\, \vec q / |\vec q|\bigr)`.
+
+        See :func:`rotations.expmap.exp`: any quaternion; :math:`e^a (1, \vec q)` for
+        :math:`\vec q = 0`. The exponential of the pure quaternion
+        :math:`(0, \tfrac\theta2 n)` is the turn :math:`q(n, \theta)`.
+
+        Examples
+        --------
+        >>> Quaternion(0, 0, 0, np.pi / 4).exp().to_array().round(12)
+        array([0.70710678, 0.        , 0.        , 0.70710678])
+        """
+        from .expmap import exp
+
+        return exp(self)
+
+    def log(self) -> Quaternion:
+        r"""The principal logarithm :math:`\bigl(\ln|q|,\ \varphi\, \vec q / |\vec q|\bigr)`,
+        :math:`\varphi = \operatorname{atan2}(|\vec q|, a) \in [0, \pi]`.
+
+        See :func:`rotations.expmap.log`: any nonzero quaternion; a negative real
+        :math:`q` is refused (its logarithm is ambiguous) with a ``ValueError``.
+
+        Examples
+        --------
+        >>> Quaternion(0, 0, 0, np.e).log().to_array().round(12)  # ln e = 1, angle π/2
+        array([1.        , 0.        , 0.        , 1.57079633])
+        """
+        from .expmap import log
+
+        return log(self)
+
+    def __pow__(self, t) -> Quaternion:
+        r"""The real power ``q ** t`` :math:`= \exp(t \log q)`; ``t`` may be an array.
+
+        See :func:`rotations.expmap.power`. For a unit :math:`q = q(n, \theta)`,
+        :math:`q^t = q(n, t\theta)`; :math:`q^2 = q q`.
+
+        Examples
+        --------
+        >>> q = Quaternion(1, 1, 0, 0)
+        >>> np.allclose((q ** 2).to_array(), (q * q).to_array())
+        True
+        """
+        if isinstance(t, Quaternion):
+            return NotImplemented
+        from .expmap import power
+
+        return power(self, t)
+
+    @classmethod
+    def from_rotvec(cls, v: ArrayLike) -> Quaternion:
+        r"""The unit quaternion :math:`\exp(v/2) = (\cos\frac\theta2, \sin\frac\theta2\, v/\theta)`
+        of the rotation vector :math:`v = \theta n`.
+
+        See :func:`rotations.expmap.from_rotvec`: batches ``(..., 3)`` or three sympy
+        expressions; exact for tiny angles.
+
+        Examples
+        --------
+        >>> Quaternion.from_rotvec([0, 0, np.pi]).to_array().round(12)
+        array([0., 0., 0., 1.])
+        """
+        from .expmap import from_rotvec
+
+        return from_rotvec(v)
+
+    def to_rotvec(self):
+        r"""The rotation vector :math:`\theta n`, :math:`\theta \in [0, \pi]` (as scipy's
+        ``as_rotvec``).
+
+        See :func:`rotations.expmap.to_rotvec`.
+
+        Examples
+        --------
+        >>> Quaternion(-1, 0, 0, -1).to_rotvec().round(12)  # -q: the same quarter turn
+        array([0.        , 0.        , 1.57079633])
+        """
+        from .expmap import to_rotvec
+
+        return to_rotvec(self)
+
+    @classmethod
+    def random(cls, size=None, rng=None) -> Quaternion:
+        r"""Uniformly distributed random rotations (Shoemake's method).
+
+        See :func:`rotations.many.random`: ``size`` is ``None`` (one) or a batch shape;
+        ``rng`` a seed or a ``numpy.random.Generator``, so results are reproducible.
+
+        Examples
+        --------
+        >>> Quaternion.random(3, rng=1).shape
+        (3,)
+        """
+        from .many import random
+
+        return random(size, rng)
+
+    # --- end of the exponential-map methods ----------------------------------------------
+
     # --- display -------------------------------------------------------------------
     def __repr__(self) -> str:
         if self.symbolic or self.shape == ():
