@@ -134,7 +134,7 @@ def _log(xp, a, b, c, d, real=None) -> tuple:
     """
     f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
     _nonzero(n2, "logarithm")
-    s = xp.sqrt(b * b + c * c + d * d)
+    s = _length(xp, b, c, d)
     if real is None:
         real = s == 0
     if xp.any(real & (a < 0)):
@@ -155,7 +155,7 @@ def _power(xp, a, b, c, d, t, real=None) -> tuple:
     """
     f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
     _nonzero(n2, "logarithm (q ** t is exp(t log q))")
-    s = xp.sqrt(b * b + c * c + d * d)
+    s = _length(xp, b, c, d)
     if real is None:
         real = s == 0
     if xp.any(real & (a < 0) & (t % 1 != 0)):
@@ -187,7 +187,7 @@ def _quaternion_rotvec(xp, a, b, c, d, negative=None, real=None) -> tuple:
     """
     f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
     _nonzero(n2, "rotation")
-    s = xp.sqrt(b * b + c * c + d * d)
+    s = _length(xp, b, c, d)
     if negative is None:
         negative = a < 0
     if real is None:
@@ -344,7 +344,10 @@ def power(q: Quaternion, t) -> Quaternion:
         return Quaternion._new(*out, True)
     t = as_finite(t, "exponent t")
     shape = np.broadcast_shapes(q.shape, t.shape)
-    out = run(_power, (*q.components(), t), shape, 4)
+    try:
+        out = run(_power, (*q.components(), t), shape, 4)
+    except OverflowError:  # Python floats raise where numpy returns inf
+        out = (math.inf,) * 4
     return _finite(Quaternion._new(*out, False), "q ** t")
 
 

@@ -136,7 +136,10 @@ def random(size=None, rng=None) -> Quaternion:
         ) from exc
     if size is None:
         return Quaternion._new(*_shoemake(XPY, *gen.random(3).tolist()), False)
-    shape = (size,) if isinstance(size, (int, np.integer)) else tuple(size)
+    try:
+        shape = (size,) if isinstance(size, (int, np.integer)) else tuple(size)
+    except TypeError:
+        shape = (size,)
     if not all(isinstance(n, (int, np.integer)) and n >= 0 for n in shape):
         raise ValueError(
             f"size must be None, a nonnegative integer or a tuple of them, got {size!r}"
