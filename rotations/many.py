@@ -18,9 +18,9 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._backend import as_finite, blocked, trailing_shape
+from ._backend import BLOCK, as_finite, blocked, trailing_shape
 from .expmap import XNP, XPY
-from .quaternion import Quaternion, _canonical
+from .quaternion import Quaternion, _canonical, _nonzero, _scaled
 
 __all__ = ["align_vectors", "mean", "random"]
 
@@ -33,6 +33,16 @@ def _shoemake(xp, u1, u2, u3) -> tuple:
     r1, r2 = xp.sqrt(1 - u1), xp.sqrt(u1)
     t2, t3 = 2 * xp.pi * u2, 2 * xp.pi * u3
     return r2 * xp.cos(t3), r1 * xp.sin(t2), r1 * xp.cos(t2), r2 * xp.sin(t3)
+
+
+def _outer(xp, a, b, c, d) -> tuple:
+    r"""The ten entries of :math:`q q^\mathsf{T} / |q|^2` on and above the diagonal, row by row."""
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
+    _nonzero(n2, "rotation")
+    return (a * a / n2, a * b / n2, a * c / n2, a * d / n2,
+            b * b / n2, b * c / n2, b * d / n2,
+            c * c / n2, c * d / n2,
+            d * d / n2)  # fmt: skip
 
 
 def _davenport(xp, b11, b12, b13, b21, b22, b23, b31, b32, b33) -> tuple:
@@ -156,7 +166,9 @@ def mean(q: Quaternion, weights: ArrayLike | None = None) -> Quaternion:
     = 8 \sum_i w_i \bigl(1 - (\bar q \cdot q_i)^2\bigr)`, so :math:`\bar q` is the unit
     eigenvector of the largest eigenvalue of
 
-    .. math:: M = \sum_i w_i\, q_i q_i^\mathsf{T} / |q_i|^2 .
+    .. math:: M = \sum_i w_i\, q_i q_i^\mathsf{T} / |q_i|^2
+
+    (the kernel ``_outer`` gives the entries of each term).
 
     The sign of each :math:`q_i` does not matter (it cancels in :math:`q_i q_i^\mathsf{T}`),
     so the mean of :math:`q` and of :math:`-q` is the same, unlike the average of the
@@ -202,9 +214,14 @@ def mean(q: Quaternion, weights: ArrayLike | None = None) -> Quaternion:
     if q.shape != () and math.prod(q.shape) == 0:
         raise ValueError("the mean of no rotations is not defined: the batch is empty")
     w = _weights(weights, max(1, math.prod(q.shape)), q.shape, "quaternions")
-    u = q.normalized()
-    A = np.stack([np.reshape(x, -1) for x in u.components()])  # (4, N)
-    M = (A * w) @ A.T
+    comps = [np.reshape(x, -1) for x in q.components()]
+    upper = np.zeros(10)  # Σ w q qᵀ/|q|², accumulated block by block
+    for start in range(0, len(w), BLOCK):
+        block = slice(start, start + BLOCK)
+        upper += np.array([w[block] @ e for e in _outer(XNP, *(x[block] for x in comps))])
+    M = np.zeros((4, 4))
+    M[np.triu_indices(4)] = upper
+    M = M + np.triu(M, 1).T
     top, _ = _top_eigenvector(M)
     return _unit_quaternion(top)
 
