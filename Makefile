@@ -30,8 +30,13 @@ html: $(STAMP) _build/.library-stamp
 test: $(STAMP)
 	$(BIN)/python -m pytest
 
+# JupyterLab also reads the repository's .jupyter/ folder: its labconfig makes jupytext's
+# notebook view the default for the chapters' .md files (the reader's own settings still win),
+# and its server config keeps jupytext's version out of a chapter saved from the notebook.
+# A root user, as in a container, must say --allow-root.
 lab: $(STAMP)
-	$(BIN)/jupyter lab book/
+	JUPYTER_CONFIG_PATH="$(CURDIR)/.jupyter$${JUPYTER_CONFIG_PATH:+:$$JUPYTER_CONFIG_PATH}" \
+	  $(BIN)/jupyter lab $(if $(filter 0,$(shell id -u)),--allow-root) book/
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
