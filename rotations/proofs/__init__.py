@@ -1,26 +1,108 @@
-"""The catalogue of identities of the notes, each proved on the library's own code.
+r"""The catalogue of identities of the notes, each proved on the library's own code.
 
 Every identity builds both of its sides with the functions of :mod:`rotations` applied to
 sympy symbols and decides the difference with a decision procedure: ``expand``,
-``cancel``, ``groebner`` (reduction modulo the relations, such as :math:`|q|^2 = 1`),
-``trig`` (``expand_trig`` and the Pythagorean identity, then reduction) or ``exact``. See
-the module ``rotations.proofs._core`` for what each method decides.
+``cancel``, ``groebner`` (the numerator is a combination :math:`\sum c_i g_i` of the
+relations, such as :math:`|q|^2 - 1`), ``trig`` (``expand_trig`` and the Pythagorean
+identity, then as ``groebner``) or ``exact``. See ``rotations.proofs._core`` for what each
+method decides and what the checker refuses, and ``rotations.proofs._verify`` for the
+certificates that re-check every ``groebner`` and ``trig`` proof by expansion alone.
 
 >>> from rotations.proofs import check
 >>> result = check("2.2-p5-associativity")
 >>> result.holds, result.method
 (True, 'expand')
 
-Run ``python -m rotations.proofs`` for the whole catalogue.
+Run ``python -m rotations.proofs`` for the whole catalogue, and
+``python -m rotations.proofs --verify-certificates`` to re-check the certificates.
+
+A claim of one's own is decided by :func:`prove`, with the same procedures:
+
+>>> import sympy as sp
+>>> from rotations import rot_z
+>>> a, b = sp.symbols("alpha beta")
+>>> prove(rot_z(a) * rot_z(b), rot_z(a + b)).holds
+True
+
+Adding an identity to the catalogue
+-----------------------------------
+The decorator :func:`identity` registers a *build*: a function of no arguments that
+returns the residuals, what must be zero, computed with the library's own functions. Its
+section decides where the identity is listed (:data:`SECTIONS`, in the order of the
+notes), its id must start with the section, and ``covers`` names the public functions
+whose code it proves. A ``groebner`` or ``trig`` build that needs relations returns a
+:class:`Goal`; a tuple or list is always a list of residuals. The checks of
+:func:`prove` apply: no residuals, a build of the wrong shape, ``Float`` constants,
+inconsistent relations are refused. For example (in a module of this package, imported
+by this file)::
+
+    from ..quaternion import Quaternion
+    from ._core import Goal, identity, quat, unit_relation
+
+    q = quat("1")
+
+    @identity(
+        "2.2-unit-inverse-is-conjugate",
+        "2.2",
+        r"|q| = 1 \Rightarrow q^{-1} = q^*",
+        "groebner",
+        covers=("Quaternion.inverse", "Quaternion.conj"),
+    )
+    def _():
+        return Goal(q.inverse() - q.conj(), assuming=[unit_relation(q)])
+
+``check("2.2-unit-inverse-is-conjugate")`` then decides it, and ``python -m
+rotations.proofs`` lists it with the identities of section 2.2.
 """
 
-from . import beyond, sec1_1, sec1_2, sec2_1, sec2_2, sec2_3  # noqa: F401  (registers them)
-from ._core import Identity, Result, registry
+from __future__ import annotations
+
+import multiprocessing
+
+from . import _verify, beyond, part3, sec1_1, sec1_2, sec2_1, sec2_2, sec2_3  # noqa: F401  (registers them)
+from ._core import (
+    SECTIONS,
+    Goal,
+    Identity,
+    Refused,
+    Result,
+    identity,
+    prove,
+    public_names,
+    registry,
+)
 from ._core import check as _check
 
-__all__ = ["Identity", "Report", "Result", "SECTIONS", "catalogue", "check", "check_all", "report"]
+__all__ = [
+    "NOT_PROVED",
+    "Goal",
+    "Identity",
+    "Refused",
+    "Report",
+    "Result",
+    "SECTIONS",
+    "catalogue",
+    "certify",
+    "certify_all",
+    "check",
+    "check_all",
+    "coverage",
+    "coverage_markdown",
+    "identity",
+    "prove",
+    "report",
+]
 
-SECTIONS = ("1.1", "1.2", "2.1", "2.2", "2.3", "euler", "interp")
+#: Public functions that are tested but not proved, and why (the table of what is proved
+#: lists them so; every other public name must be covered by some identity).
+NOT_PROVED = {
+    "nearest_rotation": "an SVD (numpy.linalg.svd), an iterative numeric algorithm with no "
+    "symbolic form; tested against scipy and on perturbed rotations",
+    "Quaternion.from_array": "moves numbers into the four components, no formula; tested",
+    "Quaternion.to_array": "moves the four components into an array, no formula; tested",
+    "Quaternion.components": "returns the four components, no formula; tested",
+    "Quaternion.shape": "the shape of a batch, no formula; tested",
+}
 
 
 def catalogue(section: str | None = None) -> list[Identity]:
@@ -35,38 +117,77 @@ def check(id: str) -> Result:
     return _check(id)
 
 
+def certify(id: str) -> tuple[Result, str]:
+    """Decide ``id`` and re-check its certificate with :mod:`rotations.proofs._verify`.
+
+    Returns the result and the certificate's status: ``"re-verified"``; ``"none needed"``
+    for ``expand``, ``cancel`` and ``exact`` (their proof is itself an expansion or an
+    exact comparison); else a failure, ``"missing"`` or ``"FAILED: <step>"``.
+
+    >>> certify("2.2-unit-is-rotation")[1]
+    're-verified'
+    """
+    result = _check(id)
+    if result.method not in ("groebner", "trig"):
+        return result, "none needed"
+    if not result.holds:
+        return result, "no proof"
+    if result.certificate is None:
+        return result, "missing"
+    why = _verify.verify(result.certificate)
+    return result, ("FAILED: " + why) if why else "re-verified"
+
+
+def _context():
+    """Fork where the platform has it (fast, nothing to re-import), else spawn."""
+    methods = multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+
+
+def _parallel(function, ids: list, processes: int | None) -> list:
+    if not processes or processes < 2 or len(ids) < 2:
+        return [function(i) for i in ids]
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(min(processes, len(ids)), mp_context=_context()) as pool:
+        return list(pool.map(function, ids, chunksize=1))
+
+
 def check_all(section: str | None = None, processes: int | None = None) -> list[Result]:
     """Decide every identity (of one section), in catalogue order.
 
     With ``processes`` above 1 the identities are shared among worker processes (the
     decisions are independent, and sympy holds the GIL); the results are the same.
+    Workers are forked where the platform allows it, else spawned.
     """
-    ids = [i.id for i in catalogue(section)]
-    if not processes or processes < 2 or len(ids) < 2:
-        return [check(i) for i in ids]
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
+    return _parallel(check, [i.id for i in catalogue(section)], processes)
 
-    context = multiprocessing.get_context("fork")
-    with ProcessPoolExecutor(processes, mp_context=context) as pool:
-        return list(pool.map(check, ids, chunksize=1))
+
+def certify_all(section: str | None = None, processes: int | None = None) -> list:
+    """:func:`certify` for every identity (of one section), in catalogue order."""
+    return _parallel(certify, [i.id for i in catalogue(section)], processes)
+
+
+def _cell(text: str) -> str:
+    # a pipe, as in |q|, would end the table cell: escape it
+    return text.replace("|", "\\|")
 
 
 class Report(list):
-    """A list of :class:`Result` that a notebook shows as a table."""
+    """A list of :class:`Result` that a notebook shows as a table.
+
+    The table has the columns identity, statement, method and verdict; the time each
+    decision took is in the results (``seconds``), not in the table.
+    """
 
     def _repr_markdown_(self) -> str:
-        lines = ["| identity | statement | method | result | seconds |", "|---|---|---|---|---|"]
+        lines = ["| identity | statement | method | verdict |", "|---|---|---|---|"]
         for r in self:
             verdict = "✔ proven" if r.holds else "✘ **failed**"
-            # a pipe, as in |q|, would end the table cell: escape it
-            statement = r.statement.replace("|", "\\|")
-            lines.append(f"| `{r.id}` | ${statement}$ | {r.method} | {verdict} | {r.seconds:.2f} |")
-        total = sum(r.seconds for r in self)
+            lines.append(f"| `{r.id}` | ${_cell(r.statement)}$ | {r.method} | {verdict} |")
         proven = sum(r.holds for r in self)
         lines.append(
-            f"\n{len(self)} identities checked: {proven} proven, {len(self) - proven} failed "
-            f"({total:.1f} s)"
+            f"\n{len(self)} identities checked: {proven} proven, {len(self) - proven} failed"
         )
         return "\n".join(lines)
 
@@ -84,3 +205,31 @@ def report(*ids: str, section: str | None = None, processes: int | None = None) 
     if not ids:
         return Report(check_all(section, processes))
     return Report(check(i) for i in ids)
+
+
+def coverage() -> list[tuple[str, list[str], str]]:
+    """What is proved: every public function and method of :mod:`rotations`.
+
+    One row ``(name, ids, note)`` per name of :func:`~rotations.proofs._core.public_names`:
+    the ids of the identities that cover it, and for a name in :data:`NOT_PROVED` why it
+    is tested but not proved.
+    """
+    covering: dict[str, list[str]] = {}
+    for i in catalogue():
+        for name in i.covers:
+            covering.setdefault(name, []).append(i.id)
+    return [(n, covering.get(n, []), NOT_PROVED.get(n, "")) for n in public_names()]
+
+
+def coverage_markdown() -> str:
+    """:func:`coverage` as a Markdown table."""
+    lines = ["| function or method | proved by |", "|---|---|"]
+    for name, ids, note in coverage():
+        if ids:
+            cell = ", ".join(f"`{i}`" for i in ids)
+        elif note:
+            cell = f"tested, not proved: {_cell(note)}"
+        else:
+            cell = "**neither proved nor listed as tested**"
+        lines.append(f"| `{_cell(name)}` | {cell} |")
+    return "\n".join(lines)

@@ -1,4 +1,4 @@
-"""The registry of identities and the decision procedures that prove them.
+r"""The registry of identities and the decision procedures that prove them.
 
 Every identity is reduced to "this expression is zero" (or to an exact comparison of
 integers) and decided by one of these methods:
@@ -8,32 +8,45 @@ integers) and decided by one of these methods:
 ``cancel``
     A rational identity: every residual cancels to 0 (``together`` then ``cancel``).
 ``groebner``
-    An identity that holds on a variety, such as unit quaternions: the numerator of every
-    residual reduces to 0 modulo a Gröbner basis of the defining relations (for example
-    :math:`a^2+b^2+c^2+d^2-1`). Membership in the ideal implies the identity wherever the
-    relations hold.
+    An identity that holds on a variety, such as unit quaternions: the numerator :math:`N`
+    of every residual lies in the ideal of the relations :math:`g_i` (for example
+    :math:`a^2+b^2+c^2+d^2-1`), shown by cofactors :math:`c_i` with
+    :math:`N = \sum_i c_i g_i`. Then :math:`N` vanishes wherever the relations do.
 ``trig``
     A trigonometric identity: ``expand_trig`` turns sines and cosines of sums and
-    multiples into those of single symbols; each :math:`\\sin x, \\cos x` then becomes a new
-    variable with the relation :math:`\\sin^2 x + \\cos^2 x = 1`, each square root
-    :math:`\\sqrt{B}` a variable :math:`s` with :math:`s^2 = B`, and the result is decided as
+    multiples into those of single symbols; each :math:`\sin x, \cos x` then becomes a new
+    variable with the relation :math:`\sin^2 x + \cos^2 x = 1`, each square root
+    :math:`\sqrt{B}` a variable :math:`s` with :math:`s^2 = B`, and the result is decided as
     for ``groebner``.
 ``exact``
     A statement about specific numbers (integers, rationals), decided in exact arithmetic.
 
+The cofactors of a ``groebner`` or ``trig`` proof are kept as its
+:class:`~rotations.proofs._verify.Certificate`, which
+:func:`~rotations.proofs._verify.verify` re-checks by expansion alone.
+
 A residual that does not reduce to zero is a failure; so is any check that cannot be
-put in one of these forms. No numeric evaluation is ever used.
+put in one of these forms. The checker *refuses* (a failure with the reason, never a
+proof): a build with no residuals; a build whose return does not fit its method (a
+:class:`Goal` for ``expand`` or ``cancel``, booleans for any method but ``exact``,
+anything but booleans for ``exact``); relations with 1 in their ideal; a ``Float`` in a
+residual or a relation (constants must be exact); sines and cosines of anything that
+``expand_trig`` cannot bring to single symbols. No numeric evaluation is ever used.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import sympy as sp
 
+from . import _groebner
+from ._verify import Certificate, Entry
+
 METHODS = ("expand", "cancel", "groebner", "trig", "exact")
+SECTIONS = ("1.1", "1.2", "2.1", "2.2", "2.3", "euler", "interp", "expmap", "kinematics", "many")
 
 
 class Refused(ValueError):
@@ -53,6 +66,13 @@ class Goal:
         What must be zero.
     assuming : expression, ``Eq`` or (nested) list of them
         The relations, each meaning "= 0" (an ``Eq(x, y)`` means :math:`x - y = 0`).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> a, b = sp.symbols("a b")
+    >>> Goal(a**4 - 1, assuming=[sp.Eq(a**2, 1)]).assuming
+    (Eq(a**2, 1),)
     """
 
     residuals: object
@@ -73,7 +93,9 @@ class Identity:
     them that must vanish) for the methods ``expand``, ``cancel``, ``groebner`` and
     ``trig``; a ``groebner`` or ``trig`` build may return a :class:`Goal` to add relations
     of its own. For ``exact`` it returns a boolean or a list of booleans that were computed
-    in exact arithmetic.
+    in exact arithmetic. ``covers`` names the public functions and methods of
+    :mod:`rotations` (``"slerp"``, ``"Quaternion.to_matrix"``) whose code the identity
+    proves.
     """
 
     id: str
@@ -83,11 +105,17 @@ class Identity:
     build: Callable[[], object] = field(repr=False)
     relations: tuple = ()
     subs: dict | None = None
+    covers: tuple = ()
 
 
 @dataclass(frozen=True)
 class Result:
-    """The outcome of checking one identity."""
+    """The outcome of checking one identity (or one claim of :func:`prove`).
+
+    ``detail`` says why it failed (the residual or remainder that is not zero, or why the
+    checker refused); ``certificate`` holds the cofactors of a ``groebner`` or ``trig``
+    proof (see :mod:`rotations.proofs._verify`).
+    """
 
     id: str
     section: str
@@ -96,6 +124,7 @@ class Result:
     holds: bool
     seconds: float
     detail: str = ""
+    certificate: Certificate | None = field(default=None, repr=False, compare=False)
 
     @property
     def verdict(self) -> str:
@@ -104,10 +133,8 @@ class Result:
     def _repr_markdown_(self) -> str:
         mark = "✔ proven" if self.holds else "✘ **failed**"
         extra = f" ({self.detail})" if self.detail and not self.holds else ""
-        return (
-            f"{mark}: `{self.id}`, ${self.statement}$, by *{self.method}* "
-            f"in {self.seconds:.2f} s{extra}"
-        )
+        name = f"`{self.id}`, " if self.id != "claim" else ""
+        return f"{mark}: {name}${self.statement}$, by *{self.method}*{extra}"
 
     def _repr_latex_(self) -> str:
         word = r"\text{proven}" if self.holds else r"\text{FAILED}"
@@ -120,22 +147,107 @@ class Result:
 _REGISTRY: dict[str, Identity] = {}
 
 
-def identity(id: str, section: str, statement: str, method: str, **kw):
-    """Decorator registering ``build`` as the identity ``id``."""
+def identity(
+    id: str,
+    section: str,
+    statement: str,
+    method: str,
+    *,
+    relations=(),
+    subs: dict | None = None,
+    covers: tuple = (),
+):
+    r"""Decorator registering ``build`` as the identity ``id`` of the catalogue.
+
+    Parameters
+    ----------
+    id : str
+        A unique name that starts with the section, as in ``"2.2-p1-norm"``.
+    section : str
+        One of :data:`SECTIONS`.
+    statement : str
+        The claim, in LaTeX (shown in the tables between dollars).
+    method : str
+        One of :data:`METHODS`.
+    relations : expressions or ``Eq``, optional
+        For ``groebner`` and ``trig``: what the claim assumes, each "= 0".
+    subs : dict, optional
+        For ``trig``: a change of variables made first, such as ``{theta: 2 * phi}``
+        so that :math:`\theta/2` becomes a symbol (it must reach every value).
+    covers : tuple of str, optional
+        The public names of :mod:`rotations` whose code the identity proves.
+
+    Raises
+    ------
+    ValueError
+        At registration, when the id is taken or does not start with the section, the
+        section or method is unknown, relations or ``subs`` do not belong to the method,
+        a relation is not an exact expression, or a name in ``covers`` is not public.
+    """
     if method not in METHODS:
-        raise ValueError(f"unknown method {method!r}")
+        raise ValueError(f"unknown method {method!r}; valid methods: {', '.join(METHODS)}")
+    if section not in SECTIONS:
+        raise ValueError(f"unknown section {section!r}; valid sections: {', '.join(SECTIONS)}")
+    if not id.startswith(section + "-"):
+        raise ValueError(f"identity id {id!r} must start with its section {section + '-'!r}")
+    if not isinstance(statement, str) or not statement.strip():
+        raise ValueError(f"identity {id!r} needs a statement")
+    relations = tuple(relations) if isinstance(relations, (list, tuple)) else (relations,)
+    if relations and method not in ("groebner", "trig"):
+        raise ValueError(f"identity {id!r}: the {method} method takes no relations")
+    if subs and method != "trig":
+        raise ValueError(f"identity {id!r}: only the trig method takes subs")
+    _entries(relations, "relation")  # a Refused (a ValueError) for booleans, floats, ...
+    covers = (covers,) if isinstance(covers, str) else tuple(covers)
+    unknown = [c for c in covers if c not in public_names()]
+    if unknown:
+        raise ValueError(f"identity {id!r} covers {unknown[0]!r}, which is not a public name")
 
     def register(build):
         if id in _REGISTRY:
             raise ValueError(f"duplicate identity id {id!r}")
-        _REGISTRY[id] = Identity(id, section, statement, method, build, **kw)
+        if not callable(build):
+            raise ValueError(f"identity {id!r}: the build must be a function")
+        _REGISTRY[id] = Identity(id, section, statement, method, build, relations, subs, covers)
         return build
 
     return register
 
 
 def registry() -> dict[str, Identity]:
-    return _REGISTRY
+    """The registered identities by id, in the order of the notes (see :data:`SECTIONS`)."""
+    rank = {s: k for k, s in enumerate(SECTIONS)}
+    ordered = sorted(_REGISTRY.values(), key=lambda i: rank.get(i.section, len(rank)))
+    return {i.id: i for i in ordered}
+
+
+# --- what is public ----------------------------------------------------------------------
+
+
+def public_names() -> list[str]:
+    """Every public function and method of :mod:`rotations`, as ``covers`` names them.
+
+    The functions of ``rotations.__all__`` and the public methods (and class methods) of
+    :class:`~rotations.Quaternion`, arithmetic operators included (``Quaternion.__mul__``);
+    constants and classes that compute nothing (``SEQUENCES``, ``GimbalLockWarning``) are
+    not listed.
+    """
+    import inspect
+
+    import rotations
+
+    names = []
+    for name in rotations.__all__:
+        obj = getattr(rotations, name)
+        if inspect.isfunction(obj):
+            names.append(name)
+    operators = {"__add__", "__sub__", "__neg__", "__mul__", "__rmul__", "__truediv__"}
+    for name, obj in vars(rotations.Quaternion).items():
+        if name.startswith("_") and name not in operators:
+            continue
+        if isinstance(obj, (classmethod, staticmethod, property)) or inspect.isfunction(obj):
+            names.append(f"Quaternion.{name}")
+    return names
 
 
 # --- residual plumbing ---------------------------------------------------------------
@@ -144,8 +256,8 @@ def registry() -> dict[str, Identity]:
 def _entries(residuals, what: str = "residual") -> list:
     """Flatten expressions, matrices, quaternions and nested lists into expressions.
 
-    Anything else (a boolean, a relation such as ``x < y``, a float array, a string) is
-    refused. For ``what="relation"``, an ``Eq(x, y)`` is read as :math:`x - y`.
+    Anything else (a boolean, a relation such as ``x < y``, a float, a string) is refused.
+    For ``what="relation"``, an ``Eq(x, y)`` is read as :math:`x - y`.
     """
     from ..quaternion import Quaternion
 
@@ -175,21 +287,44 @@ def _entries(residuals, what: str = "residual") -> list:
     return out
 
 
-def _numerator(e) -> sp.Expr:
-    num, _ = sp.fraction(sp.together(e))
-    return sp.expand(num)
+def _fraction(e) -> tuple[sp.Expr, sp.Expr]:
+    """``(numerator, denominator)`` of ``e`` over one denominator, the numerator expanded."""
+    num, den = sp.fraction(sp.together(e))
+    return sp.expand(num), den
 
 
-def _algebraize(exprs: list, subs: dict | None):
-    """Replace sin, cos and square roots by new variables; return them with relations."""
-    relations: list = []
-    names: list = []
-    trig: dict = {}
-    roots: dict = {}
-    out = []
-    for e in exprs:
+def _is_half_power(p) -> bool:
+    return p.is_Pow and p.exp.is_Rational and p.exp.q == 2
+
+
+_RECIPROCAL = {
+    sp.tan: lambda x: sp.sin(x) / sp.cos(x),
+    sp.cot: lambda x: sp.cos(x) / sp.sin(x),
+    sp.sec: lambda x: 1 / sp.cos(x),
+    sp.csc: lambda x: 1 / sp.sin(x),
+}
+
+
+class _Algebra:
+    """Sines, cosines and square roots replaced by variables, with their relations."""
+
+    def __init__(self):
+        self.trig: dict = {}  # x -> (S, C)
+        self.roots: dict = {}  # B (algebraic) -> s
+        self.names: dict = {}  # variable -> meaning
+        self.relations: list = []  # S² + C² - 1, s² - B
+        self.kinds: list = []
+
+    def order(self) -> list:
+        """Roots (the outermost first), then sines and cosines: the first variables of the
+        lexicographic order, so that each relation leads with its own square."""
+        trig = [v for pair in self.trig.values() for v in pair]
+        return list(reversed(self.roots.values())) + trig
+
+    def __call__(self, e, subs):
         if subs:
             e = e.subs(subs)
+        e = e.replace(lambda x: type(x) in _RECIPROCAL, lambda x: _RECIPROCAL[type(x)](x.args[0]))
         # sin(Ω(1 - u/Ω)) → sin(Ω - u), so that expand_trig sees sums of symbols
         e = e.replace(
             lambda x: isinstance(x, (sp.sin, sp.cos)), lambda x: x.func(sp.expand(x.args[0]))
@@ -199,45 +334,124 @@ def _algebraize(exprs: list, subs: dict | None):
             x = f.args[0]
             if not x.is_Symbol:
                 raise Refused(f"cannot decide: trigonometric function of {x}")
-            if x not in trig:
+            if x not in self.trig:
                 S, C = sp.Dummy(f"S_{x}"), sp.Dummy(f"C_{x}")
-                trig[x] = (S, C)
-                relations.append(S**2 + C**2 - 1)
-                names += [S, C]
-        e = e.xreplace({sp.sin(x): S for x, (S, _) in trig.items()})
-        e = e.xreplace({sp.cos(x): C for x, (_, C) in trig.items()})
-        for p in sorted(e.atoms(sp.Pow), key=sp.default_sort_key):
-            if p.exp.is_Rational and p.exp.q == 2 and p.base not in roots:
-                s = sp.Dummy("s")
-                roots[p.base] = s
-                relations.append(s**2 - p.base)
-                names.append(s)
-        e = e.replace(
-            lambda p: p.is_Pow and p.exp.is_Rational and p.exp.q == 2,
-            lambda p: roots[p.base] ** p.exp.p,
-        )
-        out.append(e)
-    return out, relations, names
+                self.trig[x] = (S, C)
+                self.names[S], self.names[C] = sp.sin(x), sp.cos(x)
+                self.relations.append(S**2 + C**2 - 1)
+                self.kinds.append(("pythagoras", S, C))
+        e = e.xreplace({sp.sin(x): S for x, (S, _) in self.trig.items()})
+        e = e.xreplace({sp.cos(x): C for x, (_, C) in self.trig.items()})
+        while True:  # square roots, the innermost first
+            halves = [p for p in e.atoms(sp.Pow) if _is_half_power(p)]
+            inner = [p for p in halves if not any(_is_half_power(x) for x in p.base.atoms(sp.Pow))]
+            if not inner:
+                return e
+            # one variable per base, however the base is written: √((a-c)²) and √(a²-2ac+c²)
+            bases = {p.base: sp.expand(p.base) for p in inner}
+            for base in sorted(set(bases.values()), key=sp.default_sort_key):
+                s = self.roots.get(base)
+                if s is None:
+                    s = self.roots[base] = sp.Dummy("s")
+                    self.names[s] = sp.sqrt(base.xreplace(self.names))
+                    self.relations.append(s**2 - base)
+                    self.kinds.append(("root", s))
+            e = e.xreplace({p: self.roots[bases[p.base]] ** p.exp.p for p in inner})
 
 
-def _reduce_modulo(exprs: list, relations: list, first: list) -> str:
-    """'' if every numerator lies in the ideal of ``relations``; else what is left."""
-    nums = [n for n in (_numerator(e) for e in exprs) if n != 0]
-    relations = [r for r in (sp.expand(r) for r in relations) if r != 0]
-    if any(r.is_number for r in relations):
+def _polynomials(exprs: list, first: list):
+    """The expressions as polynomials of one ring over QQ, lexicographic order.
+
+    The generators are ``first``, then every other symbol or non-polynomial atom
+    (a function, ``pi``) sorted; an atom is a variable like any other, which is sound:
+    an identity for every value of a variable holds for the value of the atom.
+    """
+    from sympy.polys.orderings import lex
+    from sympy.polys.polytools import parallel_poly_from_expr
+    from sympy.polys.rings import PolyRing
+
+    nonconstant = [e for e in exprs if not e.is_number]
+    found = (
+        set(parallel_poly_from_expr(nonconstant, domain=sp.QQ)[1].gens) if nonconstant else set()
+    )
+    gens = [g for g in first if g in found]
+    gens += sorted(found - set(gens), key=sp.default_sort_key)
+    if not gens:
+        gens = [sp.Dummy("x")]
+    symbols = [g if g.is_Symbol else sp.Dummy() for g in gens]
+    ring = PolyRing(symbols, sp.QQ, lex)
+    polys = [
+        ring.from_dict(sp.Poly(e, *gens, domain=sp.QQ).as_dict()) if not e.is_number else ring(e)
+        for e in exprs
+    ]
+    return ring, gens, polys
+
+
+def _modulo(method, residuals, assuming, subs) -> tuple[str, Certificate | None]:
+    """Decide ``residuals`` modulo ``assuming`` (and, for trig, the trig relations).
+
+    Returns ``('', certificate)`` when proven, else ``(why, None)``.
+    """
+    algebra = _Algebra()
+    if method == "trig":
+        alg = [algebra(e, subs) for e in residuals]
+        alg_rel = [algebra(r, subs) for r in assuming]
+    else:
+        alg, alg_rel = list(residuals), list(assuming)
+    fractions = [_fraction(e) for e in alg]
+    relations, kinds = [], []
+    for k, r in enumerate(alg_rel):
+        g, den = _fraction(r)
+        relations.append(g)
+        kinds.append(("assumed", k, den))
+    relations += algebra.relations
+    kinds += algebra.kinds
+    if any(g.is_number and g != 0 for g in relations):
         raise Refused("the relations are inconsistent: 1 lies in their ideal")
-    if not relations:
-        return f"remainder {sp.sstr(nums[0])[:80]}" if nums else ""
-    others = set().union(*(n.free_symbols for n in nums), *(r.free_symbols for r in relations))
-    gens = list(first) + sorted(others - set(first), key=sp.default_sort_key)
-    basis = sp.groebner(relations, *gens, order="lex")
-    if basis.exprs == [1]:
-        raise Refused("the relations are inconsistent: 1 lies in their ideal")
-    for n in nums:
-        _, rem = basis.reduce(n)
-        if sp.expand(rem) != 0:
-            return f"remainder {sp.sstr(rem)[:80]}"
-    return ""
+    if method == "groebner" and not any(g != 0 for g in relations):
+        raise Refused("a groebner identity needs relations")
+
+    nums = [n for n, _ in fractions]
+    ring, gens, polys = _polynomials(nums + relations, algebra.order())
+    P, G = polys[: len(nums)], polys[len(nums) :]
+    # divide by each distinct relation once; the others get the cofactor 0
+    kept: list[int] = []
+    for i, g in enumerate(G):
+        if g and all(g.monic() != G[j].monic() for j in kept):
+            kept.append(i)
+    todo = [k for k, p in enumerate(P) if p]
+    cofactors: dict[int, list] = {k: [ring.zero] * len(G) for k in range(len(P))}
+    if todo and not kept:
+        k = todo[0]
+        return f"nonzero residual {k}: {sp.sstr(nums[k].xreplace(algebra.names))[:200]}", None
+    if kept:
+        lifted, inconsistent = _groebner.lift([P[k] for k in todo], [G[i] for i in kept])
+        if inconsistent:
+            raise Refused("the relations are inconsistent: 1 lies in their ideal")
+        for k, cs in zip(todo, lifted, strict=True):
+            if cs is None:
+                rem = _groebner.remainder(P[k], [G[i] for i in kept]).as_expr(*gens)
+                left = sp.sstr(rem.xreplace(algebra.names))[:200]
+                return f"residual {k} leaves the remainder {left}", None
+            for i, c in zip(kept, cs, strict=True):
+                cofactors[k][i] = c
+    for k, p in enumerate(P):  # never hand out a certificate that was not checked
+        if sum((c * g for c, g in zip(cofactors[k], G, strict=True)), ring.zero) != p:
+            return f"the certificate of residual {k} could not be produced", None
+    entries = tuple(
+        Entry(residuals[k], alg[k], num, den, tuple(c.as_expr(*gens) for c in cofactors[k]))
+        for k, (num, den) in enumerate(fractions)
+    )
+    cert = Certificate(
+        method,
+        tuple(assuming),
+        tuple((subs or {}).items()),
+        tuple(algebra.names.items()),
+        tuple(relations),
+        tuple(kinds),
+        entries,
+    )
+    return "", cert
 
 
 def _flags(built) -> list:
@@ -251,10 +465,14 @@ def _flags(built) -> list:
     return flags
 
 
-def decide_built(method: str, built, relations=(), subs: dict | None = None) -> str:
-    """Decide what a build returned with ``method``; '' when proven, else why not.
+def decide_built(
+    method: str, built, relations=(), subs: dict | None = None
+) -> tuple[str, Certificate | None]:
+    """Decide what a build returned with ``method``.
 
-    Raises :class:`Refused` when the build does not have the shape its method requires.
+    Returns ``('', certificate)`` when proven (the certificate is ``None`` for
+    ``expand``, ``cancel`` and ``exact``), else ``(why, None)``. Raises :class:`Refused`
+    when the build does not have the shape its method requires.
     """
     if method not in METHODS:
         raise Refused(f"unknown method {method!r}; valid methods: {', '.join(METHODS)}")
@@ -262,7 +480,7 @@ def decide_built(method: str, built, relations=(), subs: dict | None = None) -> 
         if isinstance(built, Goal):
             raise Refused("an exact build returns booleans, not a Goal")
         bad = [i for i, f in enumerate(_flags(built)) if f is not True and f != sp.true]
-        return f"exact comparison {bad[0]} is false" if bad else ""
+        return (f"exact comparison {bad[0]} is false" if bad else ""), None
     relations = list(relations)
     if isinstance(built, Goal):
         if method not in ("groebner", "trig"):
@@ -275,40 +493,228 @@ def decide_built(method: str, built, relations=(), subs: dict | None = None) -> 
     rels = _entries(relations, "relation")
     if rels and method not in ("groebner", "trig"):
         raise Refused(f"the {method} method takes no relations")
-    if method == "expand":
-        bad = [e for e in exprs if sp.expand(e) != 0]
-        return f"nonzero: {sp.sstr(sp.expand(bad[0]))[:80]}" if bad else ""
-    if method == "cancel":
-        bad = [e for e in exprs if sp.cancel(sp.together(e)) != 0]
-        return f"nonzero: {sp.sstr(sp.cancel(bad[0]))[:80]}" if bad else ""
-    if method == "groebner":
-        if not rels:
-            raise Refused("a groebner identity needs relations")
-        return _reduce_modulo(exprs, rels, [])
-    exprs, trig_rels, names = _algebraize(exprs + rels, subs)
-    exprs, rels = exprs[: len(exprs) - len(rels)], exprs[len(exprs) - len(rels) :]
-    return _reduce_modulo(exprs, rels + trig_rels, names)
+    if subs and method != "trig":
+        raise Refused(f"the {method} method takes no change of variables")
+    if method in ("expand", "cancel"):
+        simplify = sp.expand if method == "expand" else (lambda e: sp.cancel(sp.together(e)))
+        for k, e in enumerate(exprs):
+            left = simplify(e)
+            if left != 0:
+                return f"nonzero residual {k}: {sp.sstr(left)[:200]}", None
+        return "", None
+    if method == "groebner" and not rels:
+        raise Refused("a groebner identity needs relations")
+    return _modulo(method, exprs, rels, subs)
 
 
 def decide(ident: Identity) -> str:
     """Run the identity's method on its build; '' when proven, else why not."""
-    return decide_built(ident.method, ident.build(), ident.relations, ident.subs)
+    return decide_built(ident.method, ident.build(), ident.relations, ident.subs)[0]
 
 
-def check(id: str) -> Result:
-    """Decide one identity of the catalogue; an unknown id is a ``KeyError``."""
-    if id not in _REGISTRY:
-        raise KeyError(f"unknown identity {id!r}; valid ids: {', '.join(_REGISTRY)}")
-    ident = _REGISTRY[id]
+def _timed(ident_id, section, statement, method, run) -> Result:
     start = time.perf_counter()
+    cert = None
     try:
-        why = decide(ident)
+        why, cert = run()
     except Refused as exc:
         why = f"refused: {exc}"
     except Exception as exc:  # a check that cannot run is a failure, never a pass
         why = f"{type(exc).__name__}: {exc}"
     seconds = time.perf_counter() - start
-    return Result(ident.id, ident.section, ident.statement, ident.method, not why, seconds, why)
+    return Result(ident_id, section, statement, method, not why, seconds, why, cert)
+
+
+def check(id: str) -> Result:
+    """Decide one identity of the catalogue; an unknown id is a ``KeyError``."""
+    if id not in _REGISTRY:
+        ids = list(registry())
+        shown = ", ".join(ids[:8]) + (f", ... ({len(ids)} in all: --list)" if len(ids) > 8 else "")
+        raise KeyError(f"unknown identity {id!r}; valid ids: {shown}")
+    i = _REGISTRY[id]
+    return _timed(
+        i.id,
+        i.section,
+        i.statement,
+        i.method,
+        lambda: decide_built(i.method, i.build(), i.relations, i.subs),
+    )
+
+
+# --- the prover for readers ----------------------------------------------------------
+
+
+def _difference(lhs, rhs, where: str = "") -> list:
+    """``lhs - rhs`` entry by entry, for expressions, matrices, quaternions and lists."""
+    from ..quaternion import Quaternion
+
+    def kind(x):
+        if isinstance(x, Quaternion):
+            return "Quaternion"
+        if isinstance(x, sp.MatrixBase):
+            return "Matrix"
+        if isinstance(x, (list, tuple)):
+            return "list"
+        return "scalar"
+
+    kl, kr = kind(lhs), kind(rhs)
+    if kl == kr == "scalar":
+        return [_entries(lhs)[0] - _entries(rhs)[0]]
+    if kr == "scalar" and _entries(rhs) == [0]:
+        return _entries(lhs)
+    if kl == "scalar" and _entries(lhs) == [0]:
+        return [-e for e in _entries(rhs)]
+    if kl == kr == "Matrix":
+        if lhs.shape != rhs.shape:
+            raise Refused(f"cannot compare a {lhs.shape} matrix with a {rhs.shape} matrix{where}")
+        return list(lhs - rhs)
+    if kl == kr == "Quaternion":
+        return [x - y for x, y in zip(lhs.components(), rhs.components(), strict=True)]
+    if {kl, kr} == {"Matrix", "list"} and 1 in (lhs if kl == "Matrix" else rhs).shape:
+        lhs, rhs = list(lhs), list(rhs)  # a vector and a list of its entries
+        kl = kr = "list"
+    if kl == kr == "list":
+        if len(lhs) != len(rhs):
+            raise Refused(f"cannot compare {len(lhs)} entries with {len(rhs)}{where}")
+        out = []
+        for k, (x, y) in enumerate(zip(lhs, rhs, strict=True)):
+            out += _difference(x, y, f" (entry {k}{where.replace(' (', ' of ', 1)[:-1]})")
+        return out
+    raise Refused(f"cannot compare a {kl} with a {kr}{where}")
+
+
+def _latex(x) -> str:
+    from ..quaternion import Quaternion
+
+    if isinstance(x, Quaternion):
+        x = x.components()
+    if isinstance(x, (list, tuple)):
+        return r"\left(" + ", ".join(_latex(y) for y in x) + r"\right)"
+    if isinstance(x, (bool, sp.logic.boolalg.BooleanAtom)):
+        return r"\text{" + str(bool(x)) + "}"
+    return sp.latex(x)
+
+
+def _needs_trig(exprs) -> bool:
+    for e in exprs:
+        if e.has(sp.sin, sp.cos, sp.tan, sp.cot, sp.sec, sp.csc):
+            return True
+        if any(_is_half_power(p) for p in e.atoms(sp.Pow)):
+            return True
+    return False
+
+
+def _has_denominator(exprs) -> bool:
+    return any(p.exp.is_negative for e in exprs for p in e.atoms(sp.Pow))
+
+
+def prove(lhs, rhs=0, *, assuming=(), method: str | None = None, statement: str | None = None):
+    r"""Prove ``lhs = rhs`` (wherever the relations ``assuming`` hold), or say why not.
+
+    The claim is decided by the procedures of the catalogue, with its refusals (see
+    :mod:`rotations.proofs._core`): no numeric evaluation is used, and a claim the checker
+    cannot put in the form of its method fails with the reason.
+
+    Parameters
+    ----------
+    lhs, rhs : expression, Matrix, Quaternion, or (nested) list or tuple of them
+        The two sides, compared entry by entry (matrices of one shape, quaternions
+        component by component). ``rhs = 0`` compares every entry with 0. For
+        ``method="exact"``, ``lhs`` is a boolean (or a list of booleans) computed in
+        exact arithmetic and ``rhs`` is left out.
+    assuming : expression, ``Eq`` or list of them, optional
+        Relations, each meaning "= 0" (``Eq(x, y)`` means :math:`x = y`), such as
+        :math:`|q|^2 - 1` for a unit quaternion.
+    method : {"expand", "cancel", "groebner", "trig", "exact"}, optional
+        By default: ``exact`` for booleans, ``trig`` when a sine, cosine or square root
+        appears, else ``groebner`` with assumptions, else ``cancel`` when there are
+        denominators, else ``expand``.
+    statement : str, optional
+        The claim in LaTeX, for display; by default built from the two sides.
+
+    Returns
+    -------
+    Result
+        ``holds`` is True when the claim is proven; else ``detail`` is the residual (or
+        the remainder modulo the relations) that is not zero, or why the checker
+        refused. A ``groebner`` or ``trig`` proof carries its ``certificate``.
+
+    Examples
+    --------
+    The conjugate of a product, for every pair of quaternions:
+
+    >>> import sympy as sp
+    >>> from rotations import Quaternion
+    >>> from rotations.proofs import prove
+    >>> q, p = Quaternion(*sp.symbols("a b c d")), Quaternion(*sp.symbols("e f g h"))
+    >>> r = prove((q * p).conj(), p.conj() * q.conj())
+    >>> r.holds, r.method
+    (True, 'expand')
+
+    A unit quaternion rotates without stretching: :math:`|R(q)v| = |v|` when
+    :math:`|q| = 1` (proved modulo :math:`a^2 + b^2 + c^2 + d^2 - 1`, with a certificate):
+
+    >>> v = sp.Matrix(sp.symbols("x y z"))
+    >>> w = q.conjugation_matrix()[1:, 1:] * v
+    >>> r = prove(w.dot(w), v.dot(v), assuming=[sp.Eq(q.norm_squared(), 1)])
+    >>> r.holds, r.method, r.certificate is not None
+    (True, 'groebner', True)
+
+    A wrong claim fails with the residual that is not zero: the conjugate of a product
+    taken in the same order.
+
+    >>> r = prove((q * p).conj(), q.conj() * p.conj())
+    >>> r.holds
+    False
+    >>> r.detail
+    'nonzero residual 1: -2*c*h + 2*d*g'
+
+    and a claim with an inexact constant is refused, never proven:
+
+    >>> x = sp.Symbol("x")
+    >>> prove(x / 2, 0.5 * x).detail
+    'refused: a residual contains a Float (0.5*x); constants must be exact'
+    """
+
+    def run():
+        nonlocal method
+        exact = isinstance(lhs, (bool, sp.logic.boolalg.BooleanAtom)) or (
+            isinstance(lhs, (list, tuple))
+            and lhs
+            and all(isinstance(f, (bool, sp.logic.boolalg.BooleanAtom)) for f in lhs)
+        )
+        if method is None and exact:
+            method = "exact"
+        if method == "exact":
+            if not (isinstance(rhs, int) and rhs == 0) or assuming:
+                raise Refused("an exact claim is a boolean (or a list of them), with no rhs")
+            return decide_built("exact", lhs)
+        residuals = _difference(lhs, rhs)
+        relations = _entries(assuming, "relation")
+        if method is None:
+            if _needs_trig(residuals + relations):
+                method = "trig"
+            elif relations:
+                method = "groebner"
+            else:
+                method = "cancel" if _has_denominator(residuals) else "expand"
+        if relations and method not in ("groebner", "trig"):
+            raise Refused(f"the {method} method takes no assumptions; use groebner or trig")
+        built = Goal(residuals, relations) if relations else residuals
+        return decide_built(method, built)
+
+    if statement is None:
+        try:
+            statement = f"{_latex(lhs)} = {_latex(rhs)}"
+            rels = assuming if isinstance(assuming, (list, tuple)) else [assuming]
+            if rels:
+                shown = [sp.latex(r) if isinstance(r, sp.Equality) else f"{sp.latex(r)} = 0"
+                         for r in rels]  # fmt: skip
+                statement += r" \quad\text{if } " + ",\\ ".join(shown)
+        except Exception:  # a claim that cannot even be printed is still decided (refused)
+            statement = r"\text{(claim)}"
+    result = _timed("claim", "", statement, method or "auto", run)
+    return replace(result, method=method or "auto")  # the method that auto chose
 
 
 # --- symbols shared by the sections --------------------------------------------------

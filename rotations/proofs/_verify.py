@@ -1,0 +1,157 @@
+r"""Proof certificates, and their check by polynomial expansion alone.
+
+A ``groebner`` or ``trig`` proof ends with a polynomial identity
+
+.. math:: N = \sum_i c_i\, g_i ,
+
+where :math:`N` is the numerator of a residual and the :math:`g_i` are relations that
+vanish wherever the claim is made: the relations the identity assumes, and for ``trig``
+the relations :math:`S^2 + C^2 - 1` (with :math:`S = \sin x`, :math:`C = \cos x`) and
+:math:`s^2 - B` (with :math:`s = \sqrt B`). The cofactors :math:`c_i` are the
+*certificate*: whoever doubts the proof multiplies out :math:`\sum_i c_i g_i` and compares
+it with :math:`N`. Nothing else is needed, which is the point: this module imports no
+Gröbner code and none of the code that found the cofactors. It uses ``sympy.expand``
+(with ``trig=True`` to tie a residual to its algebraic form, which expands sines and
+cosines of sums and multiples), ``together`` and ``fraction`` (to put a rational
+expression over one denominator), and substitution.
+
+Why the check proves the claim: substitute the meanings :math:`S = \sin x, \dots` into
+:math:`N = \sum c_i g_i`. Every :math:`g_i` then vanishes where the assumptions hold
+(:math:`\sin^2 x + \cos^2 x = 1` and :math:`\sqrt B^{\,2} = B` everywhere), so :math:`N`
+does, and so does the residual :math:`N / D` wherever its denominator :math:`D` is not
+zero.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+
+@dataclass(frozen=True)
+class Entry:
+    """The certificate of one residual: ``numerator = sum(cofactors[i] * relations[i])``.
+
+    ``algebraic`` is the residual with sines, cosines and square roots replaced by their
+    variables, and ``numerator / denominator`` equals it.
+    """
+
+    residual: sp.Expr
+    algebraic: sp.Expr
+    numerator: sp.Expr
+    denominator: sp.Expr
+    cofactors: tuple
+
+
+@dataclass(frozen=True)
+class Certificate:
+    """Everything needed to re-check a ``groebner`` or ``trig`` proof by expansion.
+
+    Attributes
+    ----------
+    method : str
+        ``"groebner"`` or ``"trig"``.
+    assuming : tuple
+        The relations the claim assumes (each "= 0"), as stated.
+    subs : tuple
+        Pairs ``(old, new)``: the change of variables applied first (``trig`` only).
+    names : tuple
+        Pairs ``(variable, meaning)``: ``S`` means :math:`\\sin x`, ``C`` means
+        :math:`\\cos x`, ``s`` means :math:`\\sqrt B`.
+    relations : tuple
+        The polynomials :math:`g_i` of the proof.
+    kinds : tuple
+        Why each :math:`g_i` vanishes: ``("assumed", k, denominator)`` (it is the numerator
+        of relation ``k`` of ``assuming``), ``("pythagoras", S, C)`` or ``("root", s)``.
+    entries : tuple of Entry
+        One per residual.
+    """
+
+    method: str
+    assuming: tuple
+    subs: tuple
+    names: tuple
+    relations: tuple
+    kinds: tuple
+    entries: tuple
+
+    @property
+    def size(self) -> int:
+        """The number of terms in all cofactors (a measure of the certificate)."""
+        return sum(len(sp.Add.make_args(c)) for e in self.entries for c in e.cofactors if c != 0)
+
+
+def _zero(e) -> bool:
+    """True when the rational expression ``e`` is identically zero (over one denominator)."""
+    num, _ = sp.fraction(sp.together(e))
+    return sp.expand(num) == 0
+
+
+def _same(x, y) -> bool:
+    """``x`` and ``y`` are the same function once sines and cosines are expanded."""
+    return _zero(sp.expand(x, trig=True) - sp.expand(y, trig=True))
+
+
+def verify(cert: Certificate) -> str:
+    """Re-check a certificate; '' when every step holds, else the first step that fails."""
+    if cert.method not in ("groebner", "trig"):
+        return f"unknown method {cert.method!r}"
+    back = dict(cert.names)
+    subs = dict(cert.subs)
+    if subs and cert.method != "trig":
+        return "a change of variables belongs to a trig proof"
+    if len(cert.kinds) != len(cert.relations):
+        return "every relation needs a reason"
+    for i, (g, kind) in enumerate(zip(cert.relations, cert.kinds, strict=True)):
+        if kind[0] == "assumed":
+            _, k, den = kind
+            if not 0 <= k < len(cert.assuming):
+                return f"relation {i} cites assumption {k}, which does not exist"
+            stated = sp.sympify(cert.assuming[k])
+            if subs:
+                stated = stated.subs(subs)
+            if den == 0 or not _same(stated, (g / den).xreplace(back)):
+                return f"relation {i} is not assumption {k}"
+        elif kind[0] == "pythagoras":
+            _, S, C = kind
+            x = back.get(S, sp.S.Zero).args
+            if not (
+                len(x) == 1
+                and x[0].is_Symbol
+                and back[S] == sp.sin(x[0])
+                and back.get(C) == sp.cos(x[0])
+                and sp.expand(g - (S**2 + C**2 - 1)) == 0
+            ):
+                return f"relation {i} is not sin² + cos² - 1"
+        elif kind[0] == "root":
+            _, s = kind
+            meaning = back.get(s)
+            if not (meaning is not None and meaning.is_Pow and meaning.exp == sp.S.Half):
+                return f"relation {i}: {s} does not stand for a square root"
+            # s² - B with s = √B: after the substitution it is √B² - B, identically zero
+            if not _zero(g.xreplace(back)):
+                return f"relation {i} is not s² - B for s = √B"
+        else:
+            return f"relation {i} has no known reason {kind[0]!r}"
+    for k, e in enumerate(cert.entries):
+        if len(e.cofactors) != len(cert.relations):
+            return f"residual {k}: one cofactor per relation is needed"
+        residual = sp.sympify(e.residual)
+        if subs:
+            residual = residual.subs(subs)
+        tied = (
+            _same(residual, e.algebraic.xreplace(back))
+            if cert.method == "trig"
+            else _zero(residual - e.algebraic)
+        )
+        if not tied:
+            return f"residual {k} is not its algebraic form"
+        if e.denominator == 0 or not _zero(e.algebraic - e.numerator / e.denominator):
+            return f"residual {k}: the numerator over the denominator is not the residual"
+        combination = sum(
+            (c * g for c, g in zip(e.cofactors, cert.relations, strict=True)), sp.S.Zero
+        )
+        if sp.expand(e.numerator - combination) != 0:
+            return f"residual {k}: the numerator is not the combination of the relations"
+    return ""
