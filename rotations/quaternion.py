@@ -299,8 +299,6 @@ class Quaternion:
         >>> Quaternion(0, 3e300, 0, 4e300).norm()
         5e+300
         """
-        if self.symbolic:
-            return SP.sqrt(self.norm_squared())
         return _scalar(self._evaluate(_norm, 1)[0])
 
     def inverse(self) -> Quaternion:
@@ -976,14 +974,19 @@ def _slerp_weights(xp, omega, t, small=None) -> tuple:
     return w0, w1, small
 
 
-def _slerp(xp, a0, b0, c0, d0, a1, b1, c1, d1, t, flip=None, small=None, longway=False):
-    """The slerp of q₀, q₁ (normalised) at t; branch ``flip``: q₁ → −q₁ (the short way)."""
+def _slerp(xp, a0, b0, c0, d0, a1, b1, c1, d1, t, flip=None, small=None, longway=False,
+           omega=None):  # fmt: skip
+    """The slerp of q₀, q₁ (normalised) at t; branch ``flip``: q₁ → −q₁ (the short way).
+
+    ``omega``, the angle between them, is computed here unless a proof names it.
+    """
     a0, b0, c0, d0 = _normalized(xp, a0, b0, c0, d0)
     a1, b1, c1, d1 = _normalized(xp, a1, b1, c1, d1)
     if flip is None:
         flip = False if longway else a0 * a1 + b0 * b1 + c0 * c1 + d0 * d1 < 0
     a1, b1, c1, d1 = _canonical(xp, a1, b1, c1, d1, flip)
-    omega, plus = _slerp_angle(xp, a0, b0, c0, d0, a1, b1, c1, d1)
+    angle, plus = _slerp_angle(xp, a0, b0, c0, d0, a1, b1, c1, d1)
+    omega = angle if omega is None else omega
     if longway and xp.any(plus <= 1e-12):
         raise ValueError("slerp between q and -q with shortest=False: the path is not defined")
     w0, w1, small = _slerp_weights(xp, omega, t, small)

@@ -3,9 +3,11 @@
 import sympy as sp
 
 from .. import euler_to_matrix
-from ..euler import SEQUENCES
+from .._backend import SP
+from ..euler import SEQUENCES, _half_angle_parts
 from ..quaternion import Quaternion
-from ._core import identity
+from ._core import Goal, identity, quat, unit_relation
+from .sec2_3 import tidy_roots
 
 ALPHA, BETA, GAMMA = sp.symbols("alpha beta gamma")
 
@@ -86,30 +88,91 @@ def slerp_formula(q0: Quaternion, q1: Quaternion, omega, t) -> Quaternion:
     return (sp.sin((1 - t) * omega) / sp.sin(omega)) * q0 + (sp.sin(t * omega) / sp.sin(omega)) * q1
 
 
+def kernel_slerp(q0: Quaternion, q1: Quaternion, t, **branch) -> Quaternion:
+    """The library's slerp kernel on symbols, with its branches named."""
+    from ..quaternion import _slerp
+
+    return Quaternion(*_slerp(SP, *q0.components(), *q1.components(), t, **branch))
+
+
+@identity(
+    "interp-slerp-kernel",
+    "interp",
+    r"\texttt{slerp}(q_0, q_1; t) = \frac{\sin((1-t)\Omega)}{\sin\Omega}\, \hat q_0"
+    r" + \frac{\sin(t\Omega)}{\sin\Omega}\, \hat q_1,\ \hat q = q/|q|"
+    r"\text{; the short way replaces } \hat q_1 \text{ by } -\hat q_1",
+    "expand",
+)
+def _():
+    q0, q1 = (Quaternion(*sp.symbols(f"a{k} b{k} c{k} d{k}")) for k in "xy")
+    u0, u1 = q0.normalized(), q1.normalized()
+    out = []
+    for flip, target in ((False, u1), (True, -u1)):
+        got = kernel_slerp(q0, q1, T, flip=flip, small=False, omega=OMEGA)
+        out.append(got - slerp_formula(u0, target, OMEGA, T))
+    return out
+
+
+@identity(
+    "interp-slerp-small-angle",
+    "interp",
+    r"\Omega < 10^{-9}:\ \texttt{slerp}(q_0, q_1; t) = "
+    r"\frac{(1-t)\hat q_0 + t \hat q_1}{|(1-t)\hat q_0 + t \hat q_1|}",
+    "cancel",
+)
+def _():
+    q0, q1 = (Quaternion(*sp.symbols(f"a{k} b{k} c{k} d{k}")) for k in "xy")
+    u0, u1 = q0.normalized(), q1.normalized()
+    blend = (1 - T) * u0 + T * u1
+    got = kernel_slerp(q0, q1, T, flip=False, small=True)
+    return [(got - blend.normalized()).components()]
+
+
+@identity(
+    "interp-slerp-angle",
+    "interp",
+    r"|q_0| = |q_1| = 1 \Rightarrow \cos\Omega = q_0 \cdot q_1 \text{ for the kernel's }"
+    r"\Omega = 2\operatorname{atan2}(|q_1 - q_0|, |q_1 + q_0|) \in [0, \pi]",
+    "trig",
+)
+def _():
+    from ..quaternion import _slerp_angle
+
+    q0, q1 = (Quaternion(*sp.symbols(f"a{k} b{k} c{k} d{k}")) for k in "xy")
+    omega, _ = _slerp_angle(SP, *q0.components(), *q1.components())
+    residual = tidy_roots(sp.expand_trig(sp.cos(omega))) - q0.dot(q1)
+    return Goal(residual, (unit_relation(q0), unit_relation(q1)))
+
+
 @identity(
     "interp-slerp-geodesic",
     "interp",
-    r"\operatorname{slerp}\bigl(1, q(n, 2\Omega); t\bigr) = q(n, 2t\Omega): "
-    r"\text{the angle grows linearly in } t",
+    r"\texttt{slerp}\bigl(1, q(n, 2\Omega); t\bigr) = q(n, 2t\Omega)"
+    r"\text{ on the library's kernel: the angle grows linearly in } t",
     "trig",
     subs={T: U / OMEGA},
 )
 def _():
     one = Quaternion(sp.Integer(1), 0, 0, 0)
     q1 = Quaternion.from_axis_angle(list(W), 2 * OMEGA)
-    return (slerp_formula(one, q1, OMEGA, T) - Quaternion.from_axis_angle(list(W), 2 * T * OMEGA),)
+    got = kernel_slerp(one, q1, T, flip=False, small=False, omega=OMEGA)
+    return [tidy_roots(x) for x in (got - Quaternion.from_axis_angle(list(W), 2 * T * OMEGA))
+            .components()]  # fmt: skip
 
 
 @identity(
     "interp-slerp-left-invariant",
     "interp",
-    r"p \cdot \operatorname{slerp}(q_0, q_1; t) = \operatorname{slerp}(p q_0, p q_1; t)",
-    "expand",
+    r"|p| = 1 \Rightarrow p \cdot \operatorname{slerp}(q_0, q_1; t) = "
+    r"\operatorname{slerp}(p q_0, p q_1; t)\text{: } (p q_0) \cdot (p q_1) = q_0 \cdot q_1"
+    r"\text{ keeps } \Omega \text{, and the blend commutes with } p",
+    "groebner",
 )
 def _():
     p, q0, q1 = (Quaternion(*sp.symbols(f"a{k} b{k} c{k} d{k}")) for k in "pxy")
-    w0, w1 = sp.symbols("w_0 w_1")  # the two weights, whatever Ω and t are
-    return (p * (w0 * q0 + w1 * q1) - (w0 * (p * q0) + w1 * (p * q1)),)
+    w0, w1 = sp.symbols("w_0 w_1")  # the two weights, functions of Ω and t only
+    blend = p * (w0 * q0 + w1 * q1) - (w0 * (p * q0) + w1 * (p * q1))
+    return Goal([blend, (p * q0).dot(p * q1) - q0.dot(q1)], (unit_relation(p),))
 
 
 @identity(
@@ -123,3 +186,51 @@ def _():
 
     mid = (sp.eye(3) + rot_z(sp.pi)) / 2
     return [mid.det() == 0, mid.T * mid != sp.eye(3)]
+
+
+# --- matrix_to_euler, proved on its kernel by symbolic round trip ------------------------
+
+ALL_SEQUENCES = tuple(s for axes in SEQUENCES for s in (axes, axes.upper()))
+
+
+def _euler_round_trip(seq: str, lock: str):
+    from ..euler import _euler_angles, _parse, _plan
+
+    q = quat()
+    axes, extrinsic = _parse(seq)
+    plan = _plan(axes, extrinsic)
+    if lock != "none":
+        # the quaternions at the lock: the two half-angle parts of the undefined angle
+        # vanish (two linear equations, solved for two components)
+        (p0, p1, p2, p3), _ = _half_angle_parts(q, plan)
+        zero = (p2, p3) if lock == "d" else (p0, p1)
+        unknowns: list = []
+        for z in zero:  # each equation solved for a component of its own
+            unknowns.append([x for x in q.components() if z.has(x) and x not in unknowns][-1])
+        (solution,) = sp.solve(zero, unknowns, dict=True)
+        q = Quaternion(*(x.subs(solution) for x in q.components()))
+    *angles, _ = _euler_angles(SP, plan, extrinsic, *q.components(), lock=lock)
+    R = euler_to_matrix(angles, seq)
+    target = q.conjugation_matrix()[1:, 1:]
+    # one variable per square root: the same radicand, written two ways, is one root
+    residual = (R - target).applyfunc(lambda e: tidy_roots(sp.expand_trig(e)))
+    return Goal(residual, (unit_relation(q),))
+
+
+for _seq in ALL_SEQUENCES:
+    identity(
+        f"euler-round-trip-{_seq}",
+        "euler",
+        rf"\texttt{{euler\_to\_matrix}}(\texttt{{matrix\_to\_euler}}(R(q), \texttt{{'{_seq}'}}))"
+        r" = R(q),\ |q| = 1 \text{, away from the lock}",
+        "trig",
+    )(lambda s=_seq: _euler_round_trip(s, "none"))
+    for _lock, _where in (("d", "first"), ("s", "second")):
+        identity(
+            f"euler-lock-{_lock}-{_seq}",
+            "euler",
+            rf"\text{{at the {_where} lock of }} \texttt{{'{_seq}'}}"
+            r"\text{, with the third angle } 0: "
+            r"\texttt{euler\_to\_matrix}(\texttt{matrix\_to\_euler}(R(q))) = R(q)",
+            "trig",
+        )(lambda s=_seq, k=_lock: _euler_round_trip(s, k))

@@ -283,3 +283,96 @@ def _():
             claims = half_angle_claims(seq, extrinsic, HALVES)
             out += [x - y for x, y in zip(parts, claims, strict=True)]
     return out
+
+
+# --- every rotation, not only the products of principal turns -----------------------------
+
+M = sp.Matrix(3, 3, sp.symbols("m11 m12 m13 m21 m22 m23 m31 m32 m33"))
+
+
+def rotation_relations(R: sp.Matrix = M) -> list:
+    """The seven properties as polynomials: RᵀR − I (on and above the diagonal), and property 7
+    in its cross-product form r₁ × r₂ − r₃ (which gives det R = 1: 1.1-cross-form-det)."""
+    G = R.T * R - sp.eye(3)
+    columns = [R[:, j] for j in range(3)]
+    return [G[i, j] for i in range(3) for j in range(i, 3)] + list(
+        columns[0].cross(columns[1]) - columns[2]
+    )
+
+
+@identity(
+    "1.1-cross-form-det",
+    S,
+    r"\text{properties 1--6 and } r_1 \times r_2 = r_3 \Rightarrow \det R = 1",
+    "groebner",
+)
+def _():
+    return Goal(M.det() - 1, tuple(rotation_relations()))
+
+
+@identity(
+    "1.1-euler-rotation-theorem",
+    S,
+    r"R^\mathsf{T} R = I,\ r_1 \times r_2 = r_3 \Rightarrow \det(R - I) = 0"
+    r"\text{: every rotation fixes an axis}",
+    "groebner",
+)
+def _():
+    return Goal((M - sp.eye(3)).det(), rotation_relations())
+
+
+@identity(
+    "1.1-defects",
+    S,
+    r"\text{the measure of } \texttt{is\_rotation\_matrix}\text{: } R^\mathsf{T}R - I"
+    r" \text{ and } \det R \text{ as the library computes them, on every } M",
+    "expand",
+)
+def _():
+    from .._backend import SP
+    from ..matrices import _det, _gram
+
+    G = M.T * M - sp.eye(3)
+    upper = [G[0, 0], G[1, 1], G[2, 2], G[0, 1], G[0, 2], G[1, 2]]
+    return [g - x for g, x in zip(_gram(SP, *M), upper, strict=True)] + [_det(SP, *M) - M.det()]
+
+
+def _converse(k: int) -> Goal:
+    from .._backend import SP
+    from ..quaternion import _shepperd
+
+    q = Quaternion(*_shepperd(SP, *M, k=k))
+    # R(q) for the unit q: the block of the conjugation matrix
+    return Goal(q.conjugation_matrix()[1:, 1:] - M, tuple(rotation_relations()))
+
+
+_DIAGONAL = ("1 + r_{11} + r_{22} + r_{33}", "1 + r_{11} - r_{22} - r_{33}",
+             "1 - r_{11} + r_{22} - r_{33}", "1 - r_{11} - r_{22} + r_{33}")  # fmt: skip
+for _k, _x in enumerate("abcd"):
+    identity(
+        f"1.1-seven-properties-converse-{_x}",
+        S,
+        r"R^\mathsf{T} R = I,\ r_1 \times r_2 = r_3,\ " + _DIAGONAL[_k] + r" \neq 0"
+        r" \Rightarrow R = R(q) \text{ for the unit } q \text{ of } \texttt{from\_matrix}"
+        rf"\text{{ (branch {_x})}}",
+        "trig",
+    )(lambda k=_k: _converse(k))
+
+
+@identity(
+    "1.1-euler-products",
+    S,
+    r"\texttt{euler\_to\_matrix}((\theta_0, \theta_1, \theta_2), s) = R_k(\theta_2) R_j(\theta_1)"
+    r" R_i(\theta_0) \text{ for } s = \texttt{'ijk'}\text{, } R_i(\theta_0) R_j(\theta_1)"
+    r" R_k(\theta_2) \text{ for } s = \texttt{'IJK'} \text{ (all 24)}",
+    "expand",
+)
+def _():
+    turn = {"x": rot_x, "y": rot_y, "z": rot_z}
+    t = (tx, ty, tz)
+    out = []
+    for axes in SEQUENCES:
+        first, second, third = (turn[a](x) for a, x in zip(axes, t, strict=True))
+        out.append(euler_to_matrix(list(t), axes) - third * second * first)
+        out.append(euler_to_matrix(list(t), axes.upper()) - first * second * third)
+    return out

@@ -275,3 +275,33 @@ def _():
 def _():
     rr = r_entries(q)
     return sum(f(rr) for f in MAGNITUDES.values()) - 4
+
+
+@identity(
+    "2.2-p2-only-if",
+    S,
+    r"q p = 1 \Rightarrow |q|^2 |p|^2 = 1\text{, so a quaternion with an inverse has }"
+    r" |q| \neq 0",
+    "groebner",
+)
+def _():
+    from ._core import Goal
+
+    return Goal(q.norm_squared() * p.norm_squared() - 1, ((q * p - ONE).components(),))
+
+
+@identity(
+    "2.2-norm-kernels",
+    S,
+    r"\texttt{q.norm()}^2 = |q|^2,\ \texttt{q.normalized()} \cdot |q| = q,\ "
+    r"|\texttt{q.normalized()}|^2 = 1,\ \texttt{q.inverse()} = q^* / |q|^2",
+    "cancel",
+)
+def _():
+    u = q.normalized()
+    return [
+        q.norm() ** 2 - q.norm_squared(),
+        (u * q.norm() - q).components(),
+        u.norm_squared() - 1,
+        (q.inverse() - q.conj() * (1 / q.norm_squared())).components(),
+    ]

@@ -3,8 +3,9 @@
 import sympy as sp
 
 from .. import axis_angle_to_matrix
+from .._backend import SP
 from ..quaternion import Quaternion
-from ._core import identity, quat
+from ._core import Goal, identity, quat, unit_relation
 
 S = "2.3"
 theta, phi, alpha, beta = sp.symbols("theta phi alpha beta")
@@ -139,3 +140,149 @@ def _():
 )
 def _():
     return [matrix_product_cost() == (27, 18)]
+
+
+# --- the inverse maps, proved on their own kernels by symbolic round trip -----------------
+
+
+def tidy_roots(e):
+    """Write every radicand in one canonical form, expanded and cancelled (an exact rewriting):
+    √(B/B) becomes 1, and one radicand written two ways becomes one root."""
+
+    def canonical(base):
+        if base.has(sp.sin, sp.cos):  # sin² + cos² under a root is 1
+            base = sp.trigsimp(base)
+        num, den = sp.fraction(sp.cancel(sp.together(base)))
+        return sp.expand(num) / sp.expand(den)
+
+    return sp.sympify(e).replace(
+        lambda x: x.is_Pow and x.exp.is_Rational and x.exp.q == 2,
+        lambda x: canonical(x.base) ** x.exp,
+    )
+
+
+def _rotation_of(q: Quaternion) -> list:
+    """The entries of R(q), the lower-right block of the conjugation matrix (row by row)."""
+    return list(q.conjugation_matrix()[1:, 1:])
+
+
+def _root(exprs) -> sp.Expr:
+    """The one square root √B in the kernel's output (the length it divided by)."""
+    bases = {
+        x.base
+        for e in exprs
+        for x in sp.sympify(e).atoms(sp.Pow)
+        if x.exp.is_Rational and x.exp.q == 2
+    }
+    if len(bases) != 1:
+        raise ValueError(f"expected one square root in the kernel's output, found {len(bases)}")
+    return sp.sqrt(bases.pop())
+
+
+def _from_matrix_branch(k: int) -> Goal:
+    from ..quaternion import _shepperd
+
+    q = quat()
+    got = _shepperd(SP, *_rotation_of(q), k=k)
+    # the kernel divides column k of 4 q qᵀ (= 4 q_k q on unit q) by its length n, so
+    # got = λ q with λ = 4 q_k / n, and λ² = 1: got = ±q (λ = sign(q_k), as n > 0)
+    lam = 4 * q.components()[k] / _root(got)
+    return Goal(
+        [*(g - lam * x for g, x in zip(got, q.components(), strict=True)), lam**2 - 1],
+        (unit_relation(q),),
+    )
+
+
+for _k, _x in enumerate("abcd"):
+    identity(
+        f"2.3-from-matrix-branch-{_x}",
+        S,
+        rf"R = R(q),\ |q| = 1,\ 4{_x}^2 \text{{ the largest diagonal entry of }} 4qq^\mathsf{{T}}"
+        rf" \Rightarrow \texttt{{from\_matrix}}(R) = \pm q \ (\text{{the sign of }} {_x})",
+        "trig",
+    )(lambda k=_k: _from_matrix_branch(k))
+
+
+@identity(
+    "2.3-from-matrix-sign",
+    S,
+    r"\text{the canonical sign step returns } q \text{ or } -q \text{ (and nothing else)}",
+    "expand",
+)
+def _():
+    from ..quaternion import _canonical
+
+    q = quat()
+    keep, flip = (
+        _canonical(SP, *q.components(), flip=False),
+        _canonical(SP, *q.components(), flip=True),
+    )
+    return [k - x for k, x in zip(keep, q.components(), strict=True)] + [
+        f + x for f, x in zip(flip, q.components(), strict=True)
+    ]
+
+
+@identity(
+    "2.3-double-cover",
+    S,
+    r"R(p) = R(q),\ |p| = |q| = 1 \Rightarrow p p^\mathsf{T} = q q^\mathsf{T}"
+    r"\text{, hence } p = \pm q",
+    "groebner",
+)
+def _():
+    p, q = quat("p"), quat("q")
+    same = [x - y for x, y in zip(_rotation_of(p), _rotation_of(q), strict=True)]
+    pc, qc = p.components(), q.components()
+    outer = [pc[i] * pc[j] - qc[i] * qc[j] for i in range(4) for j in range(i, 4)]
+    return Goal(outer, (*same, unit_relation(p), unit_relation(q)))
+
+
+@identity(
+    "2.3-axis-angle-round-trip",
+    S,
+    r"q \ne 0,\ \vec q \ne 0:\ (n, \theta) = \texttt{q.to\_axis\_angle()} \Rightarrow"
+    r" q(n, \theta) = q / |q|,\ \theta = 2\operatorname{atan2}(|\vec q|, a)",
+    "trig",
+)
+def _():
+    q = quat()
+    n, angle = q.to_axis_angle()
+    back = Quaternion.from_axis_angle(list(n), angle)
+    # sympy evaluates cos(atan2(y, x)) = x/√(x²+y²), sin(atan2(y, x)) = y/√(x²+y²), exact
+    # for every (x, y) ≠ (0, 0)
+    unit = q.normalized()
+    return [tidy_roots(x - y) for x, y in zip(back.components(), unit.components(), strict=True)]
+
+
+@identity(
+    "2.3-axis-angle-identity-branch",
+    S,
+    r"\vec q = 0:\ \texttt{to\_axis\_angle} \text{ gives } (e_x, 0) \text{ for } a > 0,"
+    r"\ (e_x, 2\pi) \text{ for } a < 0 \text{, and } q(e_x, \theta) = q / |q|",
+    "trig",
+)
+def _():
+    from ..quaternion import _axis_angle
+
+    out = []
+    for a in (sp.Symbol("a", positive=True), -sp.Symbol("a", positive=True)):
+        *n, angle = _axis_angle(SP, a, 0, 0, 0, identity=True)
+        back = Quaternion.from_axis_angle(n, angle)
+        one = Quaternion(a, 0, 0, 0).normalized()
+        out += [tidy_roots(x - y) for x, y in zip(back.components(), one.components(), strict=True)]
+    return out
+
+
+@identity(
+    "1.2-matrix-to-axis-angle-round-trip",
+    "1.2",
+    r"\vec q \neq 0:\ \texttt{axis\_angle\_to\_matrix}(\texttt{q.to\_axis\_angle()})"
+    r" = \texttt{q.to\_matrix()}\text{; with the four branches of } \texttt{from\_matrix}"
+    r"\text{, } \texttt{matrix\_to\_axis\_angle} \text{ inverts Rodrigues}",
+    "trig",
+)
+def _():
+    q = quat()
+    n, angle = q.to_axis_angle()
+    got = axis_angle_to_matrix(list(n), angle)
+    return [tidy_roots(sp.expand_trig(x)) for x in got - q.to_matrix()]
