@@ -59,6 +59,16 @@ sphinx:
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true
     nb_render_markdown_format: myst
+    # the site's own stylesheet and script (tables, math and figures; book/_static), not in a
+    # top-level _static folder, whose every file Jupyter Book would add to every page
+    html_static_path: [book/_static]
+    html_css_files: [rotations.css]
+    html_js_files: [rotations.js]
+    # \text{...} in formulas as TeX writes it: "--" an en dash, "\_" an underscore (MathJax's
+    # textmacros package, served with the rest of MathJax by offline_mathjax)
+    mathjax3_config:
+      loader: {load: ["[tex]/textmacros"]}
+      tex: {packages: {"[+]": [textmacros]}}
     numfig: true
     math_numfig: true
     math_eqref_format: "({number})"
