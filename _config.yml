@@ -69,7 +69,11 @@ sphinx:
     mathjax3_config:
       loader: {load: ["[tex]/textmacros"]}
       tex: {packages: {"[+]": [textmacros]}}
+    # "2.2 Properties of quaternions", as the notes number their sections
+    html_secnumber_suffix: " "
     numfig: true
+    # equations and figures numbered within the numbered page they are on: (2.2.3), Fig. 3.1
+    numfig_secnum_depth: 2
     math_numfig: true
     math_eqref_format: "({number})"
     bibtex_reference_style: label

@@ -21,11 +21,21 @@ ROOT = Path(__file__).resolve().parents[2]
 READER = {"type": "plugin", "name": "myst_nb_md"}
 
 
+def toc_files(toc: dict) -> list[str]:
+    """Every file of a jb-book table of contents, root first, sections after their chapter."""
+
+    def walk(entries):
+        for entry in entries:
+            yield entry["file"]
+            yield from walk(entry.get("sections", []))
+
+    return [toc["root"], *walk(c for part in toc.get("parts", []) for c in part["chapters"])]
+
+
 def chapters() -> list[Path]:
     """The notebook chapters of the table of contents."""
     toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    files = [toc["root"]] + [c["file"] for part in toc.get("parts", []) for c in part["chapters"]]
-    paths = [ROOT / f"{f}.md" for f in files]
+    paths = [ROOT / f"{f}.md" for f in toc_files(toc)]
     return [p for p in paths if p.read_text().startswith("---\njupytext:")]
 
 
