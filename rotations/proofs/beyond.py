@@ -102,6 +102,7 @@ def kernel_slerp(q0: Quaternion, q1: Quaternion, t, **branch) -> Quaternion:
     r" + \frac{\sin(t\Omega)}{\sin\Omega}\, \hat q_1,\ \hat q = q/|q|"
     r"\text{; the short way replaces } \hat q_1 \text{ by } -\hat q_1",
     "expand",
+    covers=("slerp",),
 )
 def _():
     q0, q1 = (Quaternion(*sp.symbols(f"a{k} b{k} c{k} d{k}")) for k in "xy")
@@ -119,6 +120,7 @@ def _():
     r"\Omega < 10^{-9}:\ \texttt{slerp}(q_0, q_1; t) = "
     r"\frac{(1-t)\hat q_0 + t \hat q_1}{|(1-t)\hat q_0 + t \hat q_1|}",
     "cancel",
+    covers=("slerp",),
 )
 def _():
     q0, q1 = (Quaternion(*sp.symbols(f"a{k} b{k} c{k} d{k}")) for k in "xy")
@@ -134,6 +136,7 @@ def _():
     r"|q_0| = |q_1| = 1 \Rightarrow \cos\Omega = q_0 \cdot q_1 \text{ for the kernel's }"
     r"\Omega = 2\operatorname{atan2}(|q_1 - q_0|, |q_1 + q_0|) \in [0, \pi]",
     "trig",
+    covers=("slerp",),
 )
 def _():
     from ..quaternion import _slerp_angle
@@ -151,6 +154,7 @@ def _():
     r"\text{ on the library's kernel: the angle grows linearly in } t",
     "trig",
     subs={T: U / OMEGA},
+    covers=("slerp",),
 )
 def _():
     one = Quaternion(sp.Integer(1), 0, 0, 0)
@@ -167,6 +171,7 @@ def _():
     r"\operatorname{slerp}(p q_0, p q_1; t)\text{: } (p q_0) \cdot (p q_1) = q_0 \cdot q_1"
     r"\text{ keeps } \Omega \text{, and the blend commutes with } p",
     "groebner",
+    covers=("slerp",),
 )
 def _():
     p, q0, q1 = (Quaternion(*sp.symbols(f"a{k} b{k} c{k} d{k}")) for k in "pxy")
@@ -224,6 +229,7 @@ for _seq in ALL_SEQUENCES:
         rf"\texttt{{euler\_to\_matrix}}(\texttt{{matrix\_to\_euler}}(R(q), \texttt{{'{_seq}'}}))"
         r" = R(q),\ |q| = 1 \text{, away from the lock}",
         "trig",
+        covers=("matrix_to_euler", "euler_to_matrix"),
     )(lambda s=_seq: _euler_round_trip(s, "none"))
     for _lock, _where in (("d", "first"), ("s", "second")):
         identity(
@@ -233,4 +239,5 @@ for _seq in ALL_SEQUENCES:
             r"\text{, with the third angle } 0: "
             r"\texttt{euler\_to\_matrix}(\texttt{matrix\_to\_euler}(R(q))) = R(q)",
             "trig",
+            covers=("matrix_to_euler",),
         )(lambda s=_seq, k=_lock: _euler_round_trip(s, k))

@@ -29,6 +29,7 @@ def general():
     r"R(\theta)(1,0)^\mathsf{T} = (\cos\theta, \sin\theta)^\mathsf{T},\ "
     r"R(\theta)(0,1)^\mathsf{T} = (-\sin\theta, \cos\theta)^\mathsf{T}",
     "expand",
+    covers=("plane_rotation",),
 )
 def _():
     R = plane_rotation(theta)
@@ -36,13 +37,23 @@ def _():
     return [R * sp.Matrix([1, 0]) - sp.Matrix([c, s]), R * sp.Matrix([0, 1]) - sp.Matrix([-s, c])]
 
 
-@identity("1.1-plane-compose", S, r"R(\alpha)R(\beta) = R(\alpha+\beta)", "trig")
+@identity(
+    "1.1-plane-compose",
+    S,
+    r"R(\alpha)R(\beta) = R(\alpha+\beta)",
+    "trig",
+    covers=("plane_rotation",),
+)
 def _():
     return plane_rotation(alpha) * plane_rotation(beta) - plane_rotation(alpha + beta)
 
 
 @identity(
-    "1.1-plane-orthogonal", S, r"R(\theta)^\mathsf{T}R(\theta) = I,\ \det R(\theta) = 1", "trig"
+    "1.1-plane-orthogonal",
+    S,
+    r"R(\theta)^\mathsf{T}R(\theta) = I,\ \det R(\theta) = 1",
+    "trig",
+    covers=("plane_rotation",),
 )
 def _():
     return rows_and_columns(plane_rotation(theta))
@@ -53,18 +64,23 @@ def _():
     S,
     r"R_z(\theta) = \begin{pmatrix} R(\theta) & 0 \\ 0 & 1 \end{pmatrix}",
     "expand",
+    covers=("rot_z",),
 )
 def _():
     Rz = rot_z(theta)
     return [Rz[:2, :2] - plane_rotation(theta), Rz * E[2] - E[2], Rz[2, :2], Rz[:2, 2]]
 
 
-@identity("1.1-rx-from-rz", S, r"R_x(\theta) = C R_z(\theta) C^\mathsf{T}", "expand")
+@identity(
+    "1.1-rx-from-rz", S, r"R_x(\theta) = C R_z(\theta) C^\mathsf{T}", "expand", covers=("rot_x",)
+)
 def _():
     return rot_x(theta) - CYCLE * rot_z(theta) * CYCLE.T
 
 
-@identity("1.1-ry-from-rx", S, r"R_y(\theta) = C R_x(\theta) C^\mathsf{T}", "expand")
+@identity(
+    "1.1-ry-from-rx", S, r"R_y(\theta) = C R_x(\theta) C^\mathsf{T}", "expand", covers=("rot_y",)
+)
 def _():
     return rot_y(theta) - CYCLE * rot_x(theta) * CYCLE.T
 
@@ -74,6 +90,7 @@ def _():
     S,
     r"R_a^\mathsf{T}R_a = R_a R_a^\mathsf{T} = I,\ \det R_a = 1 \ (a = x, y, z)",
     "trig",
+    covers=("rot_x", "rot_y", "rot_z"),
 )
 def _():
     return [rows_and_columns(f(theta)) for f in (rot_x, rot_y, rot_z)]
@@ -84,6 +101,7 @@ def _():
     S,
     r"R_x e_x = e_x,\ R_y e_y = e_y,\ R_z e_z = e_z",
     "expand",
+    covers=("rot_x", "rot_y", "rot_z"),
 )
 def _():
     return [f(theta) * e - e for f, e in zip((rot_x, rot_y, rot_z), E, strict=True)]
@@ -95,6 +113,7 @@ def _():
     r"R = R_z(\theta_z) R_y(\theta_y) R_x(\theta_x) = \texttt{euler\_to\_matrix}"
     r"((\theta_x, \theta_y, \theta_z), \texttt{'xyz'})",
     "expand",
+    covers=("euler_to_matrix",),
 )
 def _():
     return general() - rot_z(tz) * rot_y(ty) * rot_x(tx)
@@ -134,6 +153,7 @@ def _():
     r"\texttt{euler\_to\_matrix}((\varphi, \vartheta, \psi), \texttt{'zyz'}) = "
     r"R_z(\psi) R_y(\vartheta) R_z(\varphi)",
     "expand",
+    covers=("euler_to_matrix",),
 )
 def _():
     return euler_to_matrix([phi, th, psi], "zyz") - rot_z(psi) * rot_y(th) * rot_z(phi)
@@ -208,6 +228,7 @@ def _():
     r"\texttt{'IJK'}(\alpha, \beta, \gamma) = \texttt{'kji'}(\gamma, \beta, \alpha) "
     r"\text{ for all 12 sequences}",
     "expand",
+    covers=("euler_to_matrix",),
 )
 def _():
     a, b, c = sp.symbols("alpha beta gamma")
@@ -273,6 +294,7 @@ def half_angle_claims(seq: str, extrinsic: bool, halves):
     r"(\cos\tfrac\beta2 \cos S, \cos\tfrac\beta2 \sin S, \sin\tfrac\beta2 \cos D, "
     r"\sin\tfrac\beta2 \sin D) \text{ (and the Tait--Bryan analogue), all 24}",
     "trig",
+    covers=("matrix_to_euler",),
 )
 def _():
     out = []
@@ -305,6 +327,7 @@ def rotation_relations(R: sp.Matrix = M) -> list:
     S,
     r"\text{properties 1--6 and } r_1 \times r_2 = r_3 \Rightarrow \det R = 1",
     "groebner",
+    covers=("is_rotation_matrix",),
 )
 def _():
     return Goal(M.det() - 1, tuple(rotation_relations()))
@@ -316,6 +339,7 @@ def _():
     r"R^\mathsf{T} R = I,\ r_1 \times r_2 = r_3 \Rightarrow \det(R - I) = 0"
     r"\text{: every rotation fixes an axis}",
     "groebner",
+    covers=("is_rotation_matrix",),
 )
 def _():
     return Goal((M - sp.eye(3)).det(), rotation_relations())
@@ -327,6 +351,7 @@ def _():
     r"\text{the measure of } \texttt{is\_rotation\_matrix}\text{: } R^\mathsf{T}R - I"
     r" \text{ and } \det R \text{ as the library computes them, on every } M",
     "expand",
+    covers=("is_rotation_matrix", "Quaternion.from_matrix"),
 )
 def _():
     from .._backend import SP
@@ -356,6 +381,7 @@ for _k, _x in enumerate("abcd"):
         r" \Rightarrow R = R(q) \text{ for the unit } q \text{ of } \texttt{from\_matrix}"
         rf"\text{{ (branch {_x})}}",
         "trig",
+        covers=("Quaternion.from_matrix",),
     )(lambda k=_k: _converse(k))
 
 
@@ -366,6 +392,7 @@ for _k, _x in enumerate("abcd"):
     r" R_i(\theta_0) \text{ for } s = \texttt{'ijk'}\text{, } R_i(\theta_0) R_j(\theta_1)"
     r" R_k(\theta_2) \text{ for } s = \texttt{'IJK'} \text{ (all 24)}",
     "expand",
+    covers=("euler_to_matrix",),
 )
 def _():
     turn = {"x": rot_x, "y": rot_y, "z": rot_z}

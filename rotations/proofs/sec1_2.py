@@ -35,6 +35,7 @@ def _():
     r"\text{Rodrigues about } e_x, e_y, e_z \text{ gives } R_x, R_y, R_z",
     "trig",
     subs=HALF,
+    covers=("axis_angle_to_matrix",),
 )
 def _():
     return [
@@ -50,6 +51,7 @@ def _():
     r"+ (1 - \cos\theta)[n]_\times^2",
     "trig",
     subs=HALF,
+    covers=("axis_angle_to_matrix",),
 )
 def _():
     n = unit(W)
@@ -65,6 +67,7 @@ def _():
     r"R v = (n \cdot v) n + \cos\theta\,(v - (n \cdot v) n) + \sin\theta\,(n \times v)",
     "trig",
     subs=HALF,
+    covers=("axis_angle_to_matrix",),
 )
 def _():
     n = unit(W)
@@ -80,17 +83,32 @@ def _():
     r"R(n, \theta)^\mathsf{T} R(n, \theta) = I,\ \det R(n, \theta) = 1",
     "trig",
     subs=HALF,
+    covers=("axis_angle_to_matrix",),
 )
 def _():
     return rows_and_columns(axis_angle_to_matrix(list(W), theta))
 
 
-@identity("1.2-axis-eigenvector", S, r"R(n, \theta)\, n = n", "trig", subs=HALF)
+@identity(
+    "1.2-axis-eigenvector",
+    S,
+    r"R(n, \theta)\, n = n",
+    "trig",
+    subs=HALF,
+    covers=("axis_angle_to_matrix",),
+)
 def _():
     return axis_angle_to_matrix(list(W), theta) * W - W
 
 
-@identity("1.2-trace", S, r"\operatorname{tr} R(n, \theta) = 1 + 2\cos\theta", "trig", subs=HALF)
+@identity(
+    "1.2-trace",
+    S,
+    r"\operatorname{tr} R(n, \theta) = 1 + 2\cos\theta",
+    "trig",
+    subs=HALF,
+    covers=("axis_angle_to_matrix",),
+)
 def _():
     return axis_angle_to_matrix(list(W), theta).trace() - (1 + 2 * sp.cos(theta))
 
@@ -101,6 +119,7 @@ def _():
     r"R - R^\mathsf{T} = 2\sin\theta\,[n]_\times",
     "trig",
     subs=HALF,
+    covers=("axis_angle_to_matrix",),
 )
 def _():
     R = axis_angle_to_matrix(list(W), theta)

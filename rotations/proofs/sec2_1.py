@@ -48,6 +48,7 @@ q, p, r = quat("1"), quat("2"), quat("3")
     S,
     r"(a_1 + b_1 I + c_1 J + d_1 K)(a_2 + b_2 I + c_2 J + d_2 K) = q p",
     "expand",
+    covers=("Quaternion.__mul__",),
 )
 def _():
     return (Quaternion(*placeholder_product(q.components(), p.components())) - q * p,)
@@ -59,6 +60,7 @@ def _():
     r"\mathring q \mathring p = (q p - \vec q \cdot \vec p,\ "
     r"q \vec p + p \vec q + \vec q \times \vec p)",
     "expand",
+    covers=("Quaternion.__mul__",),
 )
 def _():
     return (Quaternion(*vector_product(q, p)) - q * p,)
@@ -76,17 +78,25 @@ def _():
     return (qi * pi - Quaternion(-qv.dot(pv), *qv.cross(pv)),)
 
 
-@identity("2.1-left-matrix", S, r"q p = Q(q)\, p", "expand")
+@identity("2.1-left-matrix", S, r"q p = Q(q)\, p", "expand", covers=("Quaternion.left_matrix",))
 def _():
     return column(q * p) - q.left_matrix() * column(p)
 
 
-@identity("2.1-right-matrix", S, r"p q = \bar Q(q)\, p", "expand")
+@identity(
+    "2.1-right-matrix", S, r"p q = \bar Q(q)\, p", "expand", covers=("Quaternion.right_matrix",)
+)
 def _():
     return column(p * q) - q.right_matrix() * column(p)
 
 
-@identity("2.1-right-matrix-swap", S, r"q p = \bar Q(p)\, q", "expand")
+@identity(
+    "2.1-right-matrix-swap",
+    S,
+    r"q p = \bar Q(p)\, q",
+    "expand",
+    covers=("Quaternion.right_matrix",),
+)
 def _():
     return column(q * p) - p.right_matrix() * column(q)
 
@@ -122,6 +132,7 @@ def _():
     S,
     r"s\,q = (s, 0, 0, 0)\, q = q\, (s, 0, 0, 0)",
     "expand",
+    covers=("Quaternion.__rmul__", "Quaternion.__mul__"),
 )
 def _():
     s = sp.Symbol("s")
@@ -129,13 +140,19 @@ def _():
     return (s * q - real * q, s * q - q * real)
 
 
-@identity("2.1-norm", S, r"|q|^2 = q \cdot q = a^2 + b^2 + c^2 + d^2", "expand")
+@identity(
+    "2.1-norm",
+    S,
+    r"|q|^2 = q \cdot q = a^2 + b^2 + c^2 + d^2",
+    "expand",
+    covers=("Quaternion.dot", "Quaternion.norm_squared", "Quaternion.norm"),
+)
 def _():
     a, b, c, d = q.components()
     return [q.norm_squared() - q.dot(q), q.norm() ** 2 - (a**2 + b**2 + c**2 + d**2)]
 
 
-@identity("2.1-inverse", S, r"q q^{-1} = q^{-1} q = 1", "cancel")
+@identity("2.1-inverse", S, r"q q^{-1} = q^{-1} q = 1", "cancel", covers=("Quaternion.inverse",))
 def _():
     one = Quaternion(sp.Integer(1), 0, 0, 0)
     return (q * q.inverse() - one, q.inverse() * q - one)
@@ -157,8 +174,24 @@ def _():
     S,
     r"q(p + r) = qp + qr,\ (p + r)q = pq + rq,\ (s q) p = s (q p) = q (s p)",
     "expand",
+    covers=("Quaternion.__add__", "Quaternion.__mul__", "Quaternion.__rmul__"),
 )
 def _():
     s = sp.Symbol("s")
     return (q * (p + r) - (q * p + q * r), (p + r) * q - (p * q + r * q),
             (s * q) * p - s * (q * p), q * (s * p) - s * (q * p))  # fmt: skip
+
+
+@identity(
+    "2.1-scalar-division",
+    S,
+    r"(q / s)\, s = q \ (s \neq 0),\ \texttt{Quaternion.identity()} = (1, 0, 0, 0)",
+    "cancel",
+    covers=("Quaternion.__truediv__", "Quaternion.identity"),
+)
+def _():
+    s = sp.Symbol("s")
+    one = Quaternion.identity()
+    # the identity is stored as floats (1.0, 0.0, 0.0, 0.0): compared exactly, as numbers
+    exact = [sp.Rational(x) - y for x, y in zip(one.components(), (1, 0, 0, 0), strict=True)]
+    return [((q / s) * s - q).components(), exact]

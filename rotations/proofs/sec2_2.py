@@ -22,19 +22,31 @@ def r_entries(x: Quaternion) -> dict:
     return {(i + 1, j + 1): R[i, j] for i in range(3) for j in range(3)}
 
 
-@identity("2.2-p1-norm", S, r"q q^* = q^* q = |q|^2", "expand")
+@identity("2.2-p1-norm", S, r"q q^* = q^* q = |q|^2", "expand", covers=("Quaternion.conj",))
 def _():
     n2 = Quaternion(q.norm_squared(), 0, 0, 0)
     return (q * q.conj() - n2, q.conj() * q - n2)
 
 
-@identity("2.2-p2-inverse", S, r"q^{-1} = q^* / |q|^2 \text{ when } |q| \neq 0", "cancel")
+@identity(
+    "2.2-p2-inverse",
+    S,
+    r"q^{-1} = q^* / |q|^2 \text{ when } |q| \neq 0",
+    "cancel",
+    covers=("Quaternion.inverse",),
+)
 def _():
     candidate = q.conj() / q.norm_squared()
     return (q.inverse() - candidate, q * candidate - ONE, candidate * q - ONE)
 
 
-@identity("2.2-p3-conjugate-of-product", S, r"(q p)^* = p^* q^*", "expand")
+@identity(
+    "2.2-p3-conjugate-of-product",
+    S,
+    r"(q p)^* = p^* q^*",
+    "expand",
+    covers=("Quaternion.conj", "Quaternion.__mul__"),
+)
 def _():
     return ((q * p).conj() - p.conj() * q.conj(),)
 
@@ -44,7 +56,7 @@ def _():
     return ((q * p).inverse() - p.inverse() * q.inverse(),)
 
 
-@identity("2.2-p5-associativity", S, r"(q p) r = q (p r)", "expand")
+@identity("2.2-p5-associativity", S, r"(q p) r = q (p r)", "expand", covers=("Quaternion.__mul__",))
 def _():
     return ((q * p) * r - q * (p * r),)
 
@@ -72,6 +84,7 @@ def _():
     S,
     r"q p - p q = (0,\ 2\, \vec q \times \vec p)",
     "expand",
+    covers=("Quaternion.__sub__", "Quaternion.__mul__"),
 )
 def _():
     cross = sp.Matrix([q.b, q.c, q.d]).cross(sp.Matrix([p.b, p.c, p.d]))
@@ -93,6 +106,7 @@ def _():
     S,
     r"q r q^* = Q(q) \bar Q(q^*)\, r = \bar Q(q)^\mathsf{T} Q(q)\, r",
     "expand",
+    covers=("Quaternion.conjugation_matrix", "Quaternion.left_matrix", "Quaternion.right_matrix"),
 )
 def _():
     rc = column(r)
@@ -124,6 +138,7 @@ def _():
     r"\bar Q(q)^\mathsf{T} Q(q) = \begin{pmatrix} |q|^2 & 0 \\ 0 & R(q) \end{pmatrix},\ "
     r"R(q) \text{ as in the notes}",
     "expand",
+    covers=("Quaternion.conjugation_matrix",),
 )
 def _():
     a, b, c, d = q.components()
@@ -193,12 +208,13 @@ def _():
     S,
     r"q \neq 0 \Rightarrow R(q)/|q|^2 \text{ is a rotation}",
     "cancel",
+    covers=("Quaternion.to_matrix",),
 )
 def _():
     return rows_and_columns(q.to_matrix()) + [q.to_matrix() - block(q) / q.norm_squared()]
 
 
-@identity("2.2-double-cover", S, r"R(-q) = R(q)", "expand")
+@identity("2.2-double-cover", S, r"R(-q) = R(q)", "expand", covers=("Quaternion.__neg__",))
 def _():
     return block(-q) - block(q)
 
@@ -213,6 +229,7 @@ def _():
     S,
     r"\texttt{q.rotate}(v) = \operatorname{Im}(q\, (0, v)\, q^*) / |q|^2",
     "cancel",
+    covers=("Quaternion.rotate",),
 )
 def _():
     v = sp.symbols("v1 v2 v3")
@@ -296,6 +313,7 @@ def _():
     r"\texttt{q.norm()}^2 = |q|^2,\ \texttt{q.normalized()} \cdot |q| = q,\ "
     r"|\texttt{q.normalized()}|^2 = 1,\ \texttt{q.inverse()} = q^* / |q|^2",
     "cancel",
+    covers=("Quaternion.norm", "Quaternion.normalized", "Quaternion.inverse"),
 )
 def _():
     u = q.normalized()

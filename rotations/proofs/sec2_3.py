@@ -23,6 +23,7 @@ def from_axis_angle(axis, angle) -> Quaternion:
     r"q = q(n, \theta):\ a = \cos(\theta/2),\ |\vec q| = \sin(\theta/2) \ (0 \le \theta \le 2\pi)",
     "trig",
     subs=HALF,
+    covers=("Quaternion.from_axis_angle",),
 )
 def _():
     q = from_axis_angle(W, theta)
@@ -30,7 +31,9 @@ def _():
     return [q.a - sp.cos(theta / 2), q.b**2 + q.c**2 + q.d**2 - sp.sin(theta / 2) ** 2]
 
 
-@identity("2.3-unit", S, r"|q(n, \theta)| = 1", "trig", subs=HALF)
+@identity(
+    "2.3-unit", S, r"|q(n, \theta)| = 1", "trig", subs=HALF, covers=("Quaternion.from_axis_angle",)
+)
 def _():
     return from_axis_angle(W, theta).norm_squared() - 1
 
@@ -41,6 +44,7 @@ def _():
     r"\vec q / \sin(\theta/2) = n",
     "trig",
     subs=HALF,
+    covers=("Quaternion.from_axis_angle",),
 )
 def _():
     q = from_axis_angle(W, theta)
@@ -54,6 +58,7 @@ def _():
     r"R\bigl(q(n, \theta)\bigr) = I + \sin\theta\,[n]_\times + (1 - \cos\theta)[n]_\times^2",
     "trig",
     subs=HALF,
+    covers=("Quaternion.from_axis_angle", "Quaternion.to_matrix"),
 )
 def _():
     return from_axis_angle(W, theta).to_matrix() - axis_angle_to_matrix(list(W), theta)
@@ -65,6 +70,7 @@ def _():
     r"q(-n, 2\pi - \theta) = -q(n, \theta)",
     "trig",
     subs=HALF,
+    covers=("Quaternion.from_axis_angle",),
 )
 def _():
     neg = [-w for w in W]
@@ -88,6 +94,7 @@ def _():
     r"q(n, \alpha)\, q(n, \beta) = q(n, \alpha + \beta)",
     "trig",
     subs={alpha: 2 * sp.Symbol("u"), beta: 2 * sp.Symbol("v")},
+    covers=("Quaternion.from_axis_angle",),
 )
 def _():
     return (
@@ -200,6 +207,7 @@ for _k, _x in enumerate("abcd"):
         rf"R = R(q),\ |q| = 1,\ 4{_x}^2 \text{{ the largest diagonal entry of }} 4qq^\mathsf{{T}}"
         rf" \Rightarrow \texttt{{from\_matrix}}(R) = \pm q \ (\text{{the sign of }} {_x})",
         "trig",
+        covers=("Quaternion.from_matrix", "matrix_to_axis_angle", "matrix_to_euler"),
     )(lambda k=_k: _from_matrix_branch(k))
 
 
@@ -208,6 +216,7 @@ for _k, _x in enumerate("abcd"):
     S,
     r"\text{the canonical sign step returns } q \text{ or } -q \text{ (and nothing else)}",
     "expand",
+    covers=("Quaternion.from_matrix",),
 )
 def _():
     from ..quaternion import _canonical
@@ -228,6 +237,7 @@ def _():
     r"R(p) = R(q),\ |p| = |q| = 1 \Rightarrow p p^\mathsf{T} = q q^\mathsf{T}"
     r"\text{, hence } p = \pm q",
     "groebner",
+    covers=("Quaternion.from_matrix",),
 )
 def _():
     p, q = quat("p"), quat("q")
@@ -243,6 +253,7 @@ def _():
     r"q \ne 0,\ \vec q \ne 0:\ (n, \theta) = \texttt{q.to\_axis\_angle()} \Rightarrow"
     r" q(n, \theta) = q / |q|,\ \theta = 2\operatorname{atan2}(|\vec q|, a)",
     "trig",
+    covers=("Quaternion.to_axis_angle", "Quaternion.from_axis_angle"),
 )
 def _():
     q = quat()
@@ -260,6 +271,7 @@ def _():
     r"\vec q = 0:\ \texttt{to\_axis\_angle} \text{ gives } (e_x, 0) \text{ for } a > 0,"
     r"\ (e_x, 2\pi) \text{ for } a < 0 \text{, and } q(e_x, \theta) = q / |q|",
     "trig",
+    covers=("Quaternion.to_axis_angle",),
 )
 def _():
     from ..quaternion import _axis_angle
@@ -280,6 +292,12 @@ def _():
     r" = \texttt{q.to\_matrix()}\text{; with the four branches of } \texttt{from\_matrix}"
     r"\text{, } \texttt{matrix\_to\_axis\_angle} \text{ inverts Rodrigues}",
     "trig",
+    covers=(
+        "matrix_to_axis_angle",
+        "Quaternion.to_axis_angle",
+        "axis_angle_to_matrix",
+        "Quaternion.to_matrix",
+    ),
 )
 def _():
     q = quat()
