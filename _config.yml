@@ -18,17 +18,28 @@ parse:
 bibtex_bibfiles:
   - references.bib
 
+# The site's one link to its repository. Leave it empty until the repository is public: then
+# no repository, issues or launch button is shown (none would point anywhere). Set it, for
+# example to https://github.com/OWNER/rotations, and the repository button and the Binder
+# button below appear (book/_ext/repository_buttons.py; README, "Publishing the site").
 repository:
-  url: https://github.com/rotations-book/rotations
+  url: ""
   branch: main
 
 html:
-  use_repository_button: true
+  # switched on by book/_ext/repository_buttons.py once repository.url is set
+  use_repository_button: false
   use_issues_button: false
   home_page_in_navbar: true
+  extra_footer: >-
+    <p>The code of <code>rotations</code> is under the
+    <a href="https://opensource.org/license/bsd-3-clause">BSD-3-Clause licence</a>;
+    the text and figures of the book are under the
+    <a href="https://creativecommons.org/licenses/by/4.0/">CC BY 4.0 licence</a>.</p>
 
 launch_buttons:
   notebook_interface: jupyterlab
+  # used only once repository.url is set
   binderhub_url: https://mybinder.org
   # no Colab button: Colab opens .ipynb files only, and the chapters are MyST Markdown
 
@@ -37,6 +48,7 @@ sphinx:
   recursive_update: true
   local_extensions:
     offline_mathjax: book/_ext
+    repository_buttons: book/_ext
   extra_extensions:
     - sphinx_proof
     - sphinx_exercise
@@ -49,7 +61,7 @@ sphinx:
                  sphinx_external_toc, sphinx.ext.intersphinx, sphinx_design, sphinx_book_theme,
                  sphinx_jupyterbook_latex, sphinx_multitoc_numbering, sphinx_proof,
                  sphinx_exercise, sphinx.ext.autodoc, sphinx.ext.napoleon, offline_mathjax,
-                 sphinxcontrib.bibtex]
+                 repository_buttons, sphinxcontrib.bibtex]
     # widgets are live in Jupyter only; the site must not load their JavaScript from a CDN
     nb_ipywidgets_js: {}
     # an empty stored mode makes the theme log a console error on a reader's first visit
@@ -64,13 +76,13 @@ sphinx:
     html_static_path: [book/_static]
     html_css_files: [rotations.css]
     html_js_files: [rotations.js]
+    # "2.2 Properties of quaternions", as the notes number their sections
+    html_secnumber_suffix: " "
     # \text{...} in formulas as TeX writes it: "--" an en dash, "\_" an underscore (MathJax's
     # textmacros package, served with the rest of MathJax by offline_mathjax)
     mathjax3_config:
       loader: {load: ["[tex]/textmacros"]}
       tex: {packages: {"[+]": [textmacros]}}
-    # "2.2 Properties of quaternions", as the notes number their sections
-    html_secnumber_suffix: " "
     numfig: true
     # equations and figures numbered within the numbered page they are on: (2.2.3), Fig. 3.1
     numfig_secnum_depth: 2

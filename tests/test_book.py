@@ -16,7 +16,9 @@ from rotations import plot, proofs
 JB = Path(sys.executable).with_name("jupyter-book")
 CHAPTERS = sorted((ROOT / "book").glob("*.md"))
 REFERENCE_PAGES = ("intro", "conventions", "bibliography", "proof-catalogue", "reference")
-TEACHING = [c for c in CHAPTERS if c.stem not in REFERENCE_PAGES]
+# the landing pages of Parts I and II: an overview of the part, no code
+PART_PAGES = [c for c in CHAPTERS if c.stem.startswith("part-")]
+TEACHING = [c for c in CHAPTERS if c.stem not in REFERENCE_PAGES and c not in PART_PAGES]
 WITH_EQUATIONS = (
     "matrices",
     "matrix-problems",
@@ -30,11 +32,15 @@ CELL = re.compile(r"```\{code-cell\} ipython3\n(.*?)```", re.S)
 
 
 def toc_files():
+    """Every file of the table of contents, root first, each chapter's sections after it."""
     toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    files = [toc["root"]]
-    for part in toc.get("parts", []):
-        files += [c["file"] for c in part["chapters"]]
-    return files
+
+    def walk(entries):
+        for entry in entries:
+            yield entry["file"]
+            yield from walk(entry.get("sections", []))
+
+    return [toc["root"], *walk(c for part in toc["parts"] for c in part["chapters"])]
 
 
 @pytest.mark.book
@@ -65,8 +71,13 @@ def test_a_raising_cell_fails_the_build(tmp_path):
     book.mkdir()
     config = yaml.safe_load((ROOT / "_config.yml").read_text())
     shutil.copy(ROOT / "references.bib", book / "references.bib")
-    # the local extension lives in the real book; point at it from the temporary one
-    config["sphinx"]["local_extensions"] = {"offline_mathjax": str(ROOT / "book" / "_ext")}
+    # the local extensions and the stylesheet live in the real book; point at them
+    config["sphinx"]["local_extensions"] = {
+        name: str(ROOT / path) for name, path in config["sphinx"]["local_extensions"].items()
+    }
+    config["sphinx"]["config"]["html_static_path"] = [
+        str(ROOT / path) for path in config["sphinx"]["config"]["html_static_path"]
+    ]
     (book / "_config.yml").write_text(yaml.safe_dump(config))
     (book / "_toc.yml").write_text("format: jb-book\nroot: page\n")
     (book / "page.md").write_text(
@@ -154,3 +165,99 @@ def test_citations_are_in_the_bibliography():
 
 def test_jupyter_book_is_on_the_path():
     assert JB.exists() or shutil.which("jupyter-book")
+
+
+# the pages that follow the notes, with the notes' section numbers (the proof ids use them)
+NOTES_NUMBERS = {
+    "part-matrices": "1",
+    "matrices": "1.1",
+    "matrix-problems": "1.2",
+    "part-quaternions": "2",
+    "quaternion-basics": "2.1",
+    "quaternion-properties": "2.2",
+    "why-quaternions": "2.3",
+}
+
+
+@pytest.mark.book
+def test_pages_carry_the_numbers_of_the_notes(built_book):
+    _, html = built_book
+    numbered = {}
+    for page in (html / "book").glob("*.html"):
+        title = re.search(r'<h1><span class="section-number">([\d.]+) </span>', page.read_text())
+        if title:
+            numbered[page.stem] = title.group(1)
+    assert {k: numbered.get(k) for k in NOTES_NUMBERS} == NOTES_NUMBERS
+    # every numbered section of the catalogue is a page of that number
+    assert {s for s in proofs.SECTIONS if s[0].isdigit()} <= set(numbered.values())
+    # Part III is numbered on from 3; the pages to look things up in are not numbered
+    assert numbered["euler-angles"] == "3"
+    assert not {"intro", "conventions", "proof-catalogue", "reference", "bibliography"} & set(
+        numbered
+    )
+    # the navigation shows the numbers too, and equations and figures are numbered in the page
+    nav = (html / "book" / "intro.html").read_text()
+    for stem, number in NOTES_NUMBERS.items():
+        assert f'href="{stem}.html">{number} ' in nav, stem
+    matrices = (html / "book" / "matrices.html").read_text()
+    assert 'class="eqno">(1.1.1)' in matrices
+    assert "Fig. 1.1.1" in matrices
+
+
+def test_part_pages_introduce_each_of_their_sections():
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    chapters = [c for part in toc["parts"] for c in part["chapters"]]
+    parts = {c["file"]: [s["file"] for s in c.get("sections", [])] for c in chapters}
+    assert {f"book/{p.stem}" for p in PART_PAGES} == {f for f, s in parts.items() if s}
+    for page in PART_PAGES:
+        text = page.read_text()
+        assert re.match(rf"\({page.stem}\)=\n# ", text), "a (label)= anchor before the title"
+        for section in parts[f"book/{page.stem}"]:
+            label = section.removeprefix("book/")
+            number = NOTES_NUMBERS[label]
+            assert f"**{number} {{ref}}`{label}`.**" in text, (page.stem, label)
+
+
+def _repository_buttons():
+    sys.path.insert(0, str(ROOT / "book" / "_ext"))
+    try:
+        import repository_buttons
+    finally:
+        sys.path.remove(str(ROOT / "book" / "_ext"))
+    return repository_buttons
+
+
+def test_repository_buttons_follow_the_one_setting():
+    buttons = _repository_buttons()
+    launch = {"notebook_interface": "jupyterlab", "binderhub_url": "https://mybinder.org"}
+    off = buttons.apply({"repository_url": "", "launch_buttons": launch})
+    assert off["launch_buttons"] == {"notebook_interface": "jupyterlab"}
+    assert not any(off[k] for k in buttons.REPOSITORY_BUTTONS)
+    on = buttons.apply({"repository_url": "https://github.com/o/r", "launch_buttons": launch})
+    assert on["use_repository_button"] is True
+    assert on["launch_buttons"] == launch
+
+
+@pytest.mark.book
+def test_no_button_points_at_a_repository_that_is_not_set(built_book):
+    _, html = built_book
+    url = yaml.safe_load((ROOT / "_config.yml").read_text())["repository"]["url"]
+    for page in html.rglob("*.html"):
+        if "_static" in page.parts:
+            continue
+        text = page.read_text()
+        if url:
+            assert f'href="{url}"' in text, page.name
+        else:
+            assert "source-repository-button" not in text, page.name
+            assert "launch-buttons" not in text and "mybinder" not in text, page.name
+
+
+@pytest.mark.book
+def test_every_page_states_the_licences(built_book):
+    _, html = built_book
+    for page in html.rglob("*.html"):
+        if "_static" in page.parts or page.name == "index.html":
+            continue
+        footer = page.read_text().split('<div class="extra_footer">')[-1]
+        assert "BSD-3-Clause" in footer and "CC BY 4.0" in footer, page.name
