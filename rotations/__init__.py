@@ -30,12 +30,21 @@ from .euler import SEQUENCES, GimbalLockWarning, euler_to_matrix, matrix_to_eule
 from .expmap import angle_between, matrix_to_rotvec, rotvec_to_matrix
 from .kinematics import integrate_angular_velocity, interpolate
 from .many import align_vectors, mean
-from .matrices import is_rotation_matrix, nearest_rotation, plane_rotation, rot_x, rot_y, rot_z
+from .matrices import (
+    ATOL,
+    is_rotation_matrix,
+    nearest_rotation,
+    plane_rotation,
+    rot_x,
+    rot_y,
+    rot_z,
+)
 from .quaternion import Quaternion, slerp
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "ATOL",
     "GimbalLockWarning",
     "Quaternion",
     "SEQUENCES",

@@ -325,6 +325,10 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
     out = np.empty((count, n)) if soa else np.empty((n, count))
 
     def run(first: int, step: int) -> None:
+        with np.errstate(over="ignore"):  # an overflowing |q|² is rescaled by the kernel
+            blocks(first, step)
+
+    def blocks(first: int, step: int) -> None:
         buffer = None if soa else np.empty((count, min(n, BLOCK)))
         for start in range(first * BLOCK, n, step * BLOCK):
             stop = min(n, start + BLOCK)

@@ -219,7 +219,8 @@ class Quaternion:
     def __mul__(self, other: Any) -> Quaternion:
         """The Hamilton product ``q * p``, or scalar multiplication ``q * s``."""
         if isinstance(other, Quaternion):
-            prod = _hamilton(None, *self.components(), *other.components())
+            with np.errstate(over="ignore", invalid="ignore"):  # refused below, with a reason
+                prod = _hamilton(None, *self.components(), *other.components())
             return _finite(Quaternion._new(*prod, self.symbolic or other.symbolic), "q * p")
         return self._scaled(other)
 
@@ -233,7 +234,9 @@ class Quaternion:
             s = as_finite(s, "scalar")
             if s.ndim == 0:
                 s = float(s)
-        return _finite(self._like(s * self.a, s * self.b, s * self.c, s * self.d), "s * q")
+        with np.errstate(over="ignore", invalid="ignore"):
+            scaled = self._like(s * self.a, s * self.b, s * self.c, s * self.d)
+        return _finite(scaled, "s * q")
 
     def __truediv__(self, s: Any) -> Quaternion:
         """Division by a nonzero scalar."""
@@ -905,13 +908,16 @@ def _axis_angle(xp, a, b, c, d, identity=None) -> tuple:
     """
     f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
     _nonzero(n2, "rotation")
-    s = xp.sqrt(b * b + c * c + d * d)
+    # the vector part is rescaled on its own (by g), so that a tiny q⃗ next to a keeps its
+    # direction: s = g |q⃗|
+    g, b, c, d, v2 = _scaled(xp, b, c, d)
+    s = xp.sqrt(v2)
     if identity is None:
         identity = s == 0
     safe = xp.where(identity, 1, s)
     n1 = xp.where(identity, 1, b / safe)
     n2_, n3 = xp.where(identity, 0, c / safe), xp.where(identity, 0, d / safe)
-    return n1, n2_, n3, 2 * xp.atan2(s, a)
+    return n1, n2_, n3, 2 * xp.atan2(s / g, a)
 
 
 def _from_axis_angle(xp, w1, w2, w3, theta) -> tuple:

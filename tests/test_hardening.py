@@ -1,0 +1,293 @@
+"""Adversarial input: every magnitude a float can hold, complex numbers and strings, aliasing,
+empty batches, threads and fork, and errors that explain themselves."""
+
+import math
+import subprocess
+import sys
+import textwrap
+import threading
+
+import numpy as np
+import pytest
+import sympy as sp
+from conftest import ROOT, random_unit_quaternions, same_up_to_sign
+from hypothesis import given
+from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
+
+import rotations as rot
+from rotations import Quaternion, _backend
+
+unit = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(lambda x: np.linalg.norm(x) > 0.1)
+exponents = st.integers(-300, 300)
+
+
+def scaled(x, k):
+    return Quaternion(*(np.array(x) * 10.0**k))
+
+
+@given(unit, exponents)
+def test_any_magnitude_gives_the_same_rotation(x, k):
+    q, big = Quaternion(*x), scaled(x, k)
+    assert np.allclose(big.to_matrix(), q.to_matrix(), atol=1e-14)
+    assert np.allclose(big.rotate([1.0, -2.0, 0.5]), q.rotate([1.0, -2.0, 0.5]), atol=1e-13)
+    assert np.allclose(big.normalized().to_array(), q.normalized().to_array(), atol=1e-15)
+    axis, angle = big.to_axis_angle()
+    axis1, angle1 = q.to_axis_angle()
+    assert np.allclose(axis, axis1, atol=1e-12) and math.isclose(angle, angle1, abs_tol=1e-12)
+    assert math.isclose(big.norm(), q.norm() * 10.0**k, rel_tol=1e-14)
+    product = big.inverse() * big
+    assert np.allclose(product.to_array(), [1, 0, 0, 0], atol=1e-14)
+
+
+@given(st.lists(st.floats(-1, 1), min_size=3, max_size=3).filter(lambda w: np.linalg.norm(w) > 0.1),
+       exponents, st.floats(-7, 7))  # fmt: skip
+def test_any_axis_length(w, k, theta):
+    w = np.array(w)
+    assert np.allclose(rot.axis_angle_to_matrix(w * 10.0**k, theta),
+                       rot.axis_angle_to_matrix(w, theta), atol=1e-14)  # fmt: skip
+    assert np.allclose(Quaternion.from_axis_angle(w * 10.0**k, theta).to_array(),
+                       Quaternion.from_axis_angle(w, theta).to_array(), atol=1e-15)  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "x, expected",
+    [
+        ((0.0, 1e300, 0.0, 0.0), np.diag([1.0, -1.0, -1.0])),
+        ((0.0, 1e-160, 0.0, 0.0), np.diag([1.0, -1.0, -1.0])),
+        ((0.0, 5e-324, 0.0, 0.0), np.diag([1.0, -1.0, -1.0])),
+        ((1.7e308, 0.0, 0.0, 1.7e308), Rotation.from_rotvec([0, 0, np.pi / 2]).as_matrix()),
+        ((1e-310, 0.0, 1e-310, 0.0), Rotation.from_rotvec([0, np.pi / 2, 0]).as_matrix()),
+    ],
+)
+def test_named_magnitudes(x, expected):
+    q = Quaternion(*x)
+    assert np.allclose(q.to_matrix(), expected, atol=1e-15)
+    assert np.allclose(q.rotate([1.0, 2.0, 3.0]), expected @ [1.0, 2.0, 3.0], atol=1e-14)
+    batch = Quaternion.from_array(np.array([x, x]))  # the array path rescales too
+    assert np.allclose(batch.to_matrix(), [expected, expected], atol=1e-15)
+
+
+def test_magnitudes_reported_in_the_issue():
+    assert np.allclose(Quaternion(1e300, 0, 0, 0).normalized().to_array(), [1, 0, 0, 0])
+    assert Quaternion(1e300, 0, 0, 0).inverse().a == pytest.approx(1e-300, rel=1e-15)
+    axis, angle = Quaternion(2.0, 1.7e308, 0, 0).to_axis_angle()
+    assert math.isclose(angle, math.pi, rel_tol=1e-15) and np.allclose(axis, [1, 0, 0])
+    assert rot.is_rotation_matrix(rot.axis_angle_to_matrix([1e200, 1e200, 0], 1.0))
+    assert np.allclose(Quaternion.from_axis_angle([1e300, 0, 0], 1).to_array(),
+                       [math.cos(0.5), math.sin(0.5), 0, 0])  # fmt: skip
+
+
+def test_overflowing_results_are_refused():
+    big = Quaternion(1e200, 1e200, 0, 0)
+    with pytest.raises(ValueError, match="overflows"):
+        big * big
+    with pytest.raises(ValueError, match="overflows"):
+        Quaternion.from_array(np.full((3, 4), 1e200)) * Quaternion.from_array(
+            np.full((3, 4), 1e200)
+        )
+    with pytest.raises(ValueError, match="overflows"):
+        big * 1e300
+    with pytest.raises(ValueError, match="overflows"):
+        Quaternion(5e-324, 0, 0, 0).inverse()
+    with pytest.raises(ValueError, match="overflows"):
+        big.dot(big)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: Quaternion.from_matrix(np.eye(3) + 1j * np.ones((3, 3))),
+        lambda: rot.matrix_to_euler(np.eye(3) + 0j, "xyz"),
+        lambda: rot.is_rotation_matrix(np.eye(3).astype(complex)),
+        lambda: rot.rot_x(np.array([0.5 + 1j])),
+        lambda: Quaternion(np.array([1 + 1j]), 0, 0, 0),
+        lambda: Quaternion(1j, 0, 0, 0),
+        lambda: Quaternion.from_array(np.ones(4, dtype=complex)),
+        lambda: rot.axis_angle_to_matrix([1j, 0, 0], 0.3),
+    ],
+)
+def test_complex_input_is_refused(call):
+    with pytest.raises(ValueError, match="complex|real numbers"):
+        call()
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: rot.rot_x("0.5"),
+        lambda: Quaternion("1", 0, 0, 0),
+        lambda: Quaternion.from_array(["1", "0", "0", "0"]),
+        lambda: rot.euler_to_matrix(["0.1", "0.2", "0.3"], "xyz"),
+        lambda: Quaternion.from_matrix([["1", "0", "0"], ["0", "1", "0"], ["0", "0", "1"]]),
+    ],
+)
+def test_strings_are_refused(call):
+    with pytest.raises(ValueError, match="real numbers"):
+        call()
+
+
+def test_constructor_copies_the_callers_arrays():
+    a = np.ones(2)
+    q = Quaternion(a, 0, 0, 0)
+    a[0] = np.nan
+    assert np.all(np.isfinite(q.to_matrix()))
+    arr = np.tile([1.0, 0, 0, 0], (3, 1))
+    p = Quaternion.from_array(arr)
+    arr[:] = np.nan
+    assert np.all(np.isfinite(p.to_array()))
+
+
+@pytest.mark.parametrize(
+    "call, shape",
+    [
+        (lambda e: Quaternion.from_matrix(np.zeros((0, 3, 3))).shape, (0,)),
+        (lambda e: rot.matrix_to_euler(np.zeros((0, 3, 3)), "xyz").shape, (0, 3)),
+        (lambda e: rot.matrix_to_axis_angle(np.zeros((0, 3, 3)))[0].shape, (0, 3)),
+        (lambda e: rot.matrix_to_axis_angle(np.zeros((0, 3, 3)))[1].shape, (0,)),
+        (lambda e: rot.euler_to_matrix(np.zeros((0, 3)), "xyz").shape, (0, 3, 3)),
+        (lambda e: rot.axis_angle_to_matrix(np.zeros((0, 3)), np.zeros(0)).shape, (0, 3, 3)),
+        (lambda e: rot.is_rotation_matrix(np.zeros((0, 3, 3))).shape, (0,)),
+        (lambda e: e.to_matrix().shape, (0, 3, 3)),
+        (lambda e: e.rotate(np.zeros((0, 3))).shape, (0, 3)),
+        (lambda e: e.normalized().shape, (0,)),
+        (lambda e: e.inverse().shape, (0,)),
+        (lambda e: (e * e).shape, (0,)),
+        (lambda e: e.to_axis_angle()[0].shape, (0, 3)),
+        (lambda e: rot.slerp(e, e, 0.5).shape, (0,)),
+        (lambda e: Quaternion.from_axis_angle(np.zeros((0, 3)), np.zeros(0)).shape, (0,)),
+    ],
+)
+def test_empty_batches_give_empty_results(call, shape):
+    empty = Quaternion.from_array(np.zeros((0, 4)))
+    assert call(empty) == shape
+
+
+@pytest.mark.parametrize(
+    "call, exc, message",
+    [
+        (lambda: Quaternion().dot(1), TypeError, "takes a Quaternion"),
+        (lambda: bool(Quaternion()), TypeError, "truth value"),
+        (lambda: rot.rot_x([sp.Symbol("x"), 0.5]), ValueError, "one at a time"),
+        (lambda: rot.is_rotation_matrix(np.eye(3), atol=-1), ValueError, "atol must be"),
+        (lambda: Quaternion.from_matrix(np.eye(3), atol=-1), ValueError, "atol must be"),
+        (lambda: rot.matrix_to_euler(np.eye(3), "xyz", atol="x"), ValueError, "atol must be"),
+        (lambda: Quaternion(0, 0, 0, 0).to_matrix(), ValueError, "zero quaternion"),
+        (lambda: Quaternion(0, 0, 0, 0).to_axis_angle(), ValueError, "zero quaternion"),
+        (lambda: Quaternion.from_matrix(sp.eye(3)), ValueError, "needs numbers"),
+        (lambda: rot.axis_angle_to_matrix([0, 0, 0], 1.0), ValueError, "zero length"),
+        (lambda: rot.axis_angle_to_matrix([5e-324, 0, 0], 1.0) * 0 + 1, None, None),
+    ],
+)
+def test_errors_name_the_problem(call, exc, message):
+    if exc is None:
+        call()  # a subnormal axis is a valid axis
+        return
+    with pytest.raises(exc, match=message):
+        call()
+
+
+def test_default_tolerances_agree():
+    # a float32 rotation: accepted by every function, and called a rotation
+    R = Rotation.from_rotvec([0.3, -0.2, 1.0]).as_matrix().astype(np.float32).astype(float)
+    assert rot.is_rotation_matrix(R)
+    Quaternion.from_matrix(R)
+    rot.matrix_to_euler(R, "xyz")
+    assert rot.ATOL == 1e-6
+
+
+def test_threads_setting_is_validated():
+    for value, ok in (("abc", False), ("0", False), ("-2", False), ("3", True), ("", True)):
+        code = "import rotations, rotations._backend as b; print(b.THREADS)"
+        env = {"ROTATIONS_THREADS": value, "PATH": "/usr/bin:/bin"}
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             env=env, cwd=ROOT, timeout=120)  # fmt: skip
+        if ok:
+            assert out.returncode == 0, out.stderr
+        else:
+            assert (
+                out.returncode != 0 and "ROTATIONS_THREADS must be a positive integer" in out.stderr
+            )
+
+
+def test_large_batches_use_threads_and_give_the_same_bits(monkeypatch):
+    n = 4 * _backend.BLOCK + 123  # enough blocks for two workers, and a partial block
+    rng = np.random.default_rng(11)
+    q = Quaternion.from_array(rng.normal(size=(n, 4)))
+    R = q.to_matrix()
+    v = rng.normal(size=(n, 3))
+    results = {}
+    for threads in (1, 2):
+        monkeypatch.setattr(_backend, "THREADS", threads)
+        submitted = []
+        pool = _backend._pool()
+        original = pool.submit
+        monkeypatch.setattr(
+            pool, "submit", lambda *a, s=submitted, o=original, **k: s.append(1) or o(*a, **k)
+        )
+        results[threads] = (q.to_matrix(), q.rotate(v), Quaternion.from_matrix(R).to_array(),
+                            rot.matrix_to_euler(R, "ZYX"))  # fmt: skip
+        assert (len(submitted) > 0) == (threads > 1)  # the threads really ran
+        monkeypatch.setattr(pool, "submit", original)
+    for a, b in zip(results[1], results[2], strict=True):
+        assert np.array_equal(a, b)
+    assert np.allclose(
+        results[1][0], Rotation.from_quat(q.to_array(), scalar_first=True).as_matrix()
+    )
+
+
+def test_one_pool_when_threads_race(monkeypatch):
+    monkeypatch.setattr(_backend, "_POOL", [])
+    barrier, seen = threading.Barrier(8), []
+
+    def first_call():
+        barrier.wait()
+        seen.append(_backend._pool())
+
+    workers = [threading.Thread(target=first_call) for _ in range(8)]
+    for w in workers:
+        w.start()
+    for w in workers:
+        w.join(timeout=60)
+    assert len(seen) == 8 and len({id(p) for p in seen}) == 1
+
+
+def test_a_forked_child_runs_large_batches():
+    script = textwrap.dedent(
+        """
+        import multiprocessing as mp
+        import numpy as np
+        import rotations as rot
+        from rotations import _backend
+        _backend.THREADS = 2
+        n = 4 * _backend.BLOCK
+        q = rot.Quaternion.from_array(np.ones((n, 4)))
+        q.to_matrix()  # the parent's pool now has threads
+
+        def child(out):
+            out.put(float(rot.Quaternion.from_array(np.ones((n, 4))).to_matrix().sum()))
+
+        ctx = mp.get_context("fork")
+        out = ctx.Queue()
+        p = ctx.Process(target=child, args=(out,))
+        p.start()
+        print(out.get(timeout=60))
+        p.join(timeout=60)
+        print(p.exitcode)
+        """
+    )
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          cwd=ROOT, timeout=180)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    total, code = done.stdout.split()
+    # R(1, 1, 1, 1) is the cyclic permutation of the axes: three ones per matrix
+    assert float(total) == 3 * 4 * _backend.BLOCK and code == "0"
+
+
+def test_random_batches_still_agree_with_scipy(rng):
+    u = random_unit_quaternions(rng, 1000)
+    q = Quaternion.from_array(u * 10.0 ** rng.integers(-300, 300, size=(1000, 1)))
+    ref = Rotation.from_quat(u, scalar_first=True)
+    assert np.allclose(q.to_matrix(), ref.as_matrix(), atol=1e-14)
+    assert same_up_to_sign(Quaternion.from_matrix(q.to_matrix()).to_array(),
+                           ref.as_quat(scalar_first=True), atol=1e-14)  # fmt: skip
