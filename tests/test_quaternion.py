@@ -322,7 +322,8 @@ def test_every_grid_pair_composes_like_scipy():
     assert np.allclose(ours, (a * b).as_matrix(), atol=1e-14)
 
 
-def test_large_batches_are_blocked_and_threaded(monkeypatch):
+def test_errors_deep_in_large_batches(monkeypatch):
+    # (threads and bit-identical results: tests/test_hardening.py)
     from rotations import _backend
 
     n = 2 * _backend.BLOCK + 123  # several blocks, and a partial one
@@ -331,8 +332,6 @@ def test_large_batches_are_blocked_and_threaded(monkeypatch):
     q = Quaternion.from_array(x)
     ref = Rotation.from_quat(x, scalar_first=True).as_matrix()
     assert np.allclose(q.to_matrix(), ref, atol=1e-14)
-    monkeypatch.setattr(_backend, "THREADS", 1)
-    assert np.array_equal(q.to_matrix(), Quaternion.from_array(x).to_matrix())
     monkeypatch.setattr(_backend, "THREADS", 2)
     x[n - 5] = 0.0  # a zero quaternion deep in the last block
     with pytest.raises(ValueError, match="zero quaternion"):
