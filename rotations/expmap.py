@@ -144,6 +144,8 @@ def _log(xp, a, b, c, d, real=None) -> tuple:
             "real number"
         )
     k = xp.where(real, 1 / xp.where(real, a, 1), xp.atan2(s, a) / xp.where(real, 1, s))
+    # ln|q| = ½ ln|f q|² − ln f. On symbols f = 1 and ln f = 0, so no proof sees the sign of
+    # the last term; the tests check it on quaternions of norm 1e-300 and 1e300
     return xp.log(n2) / 2 - xp.log(f), k * b, k * c, k * d
 
 

@@ -29,7 +29,7 @@ from ..expmap import (
     _rotvec_matrix,
     _rotvec_quaternion,
 )
-from ..kinematics import _geodesic
+from ..kinematics import _geodesic, _squad
 from ..many import _davenport, _outer, _shoemake
 from ..quaternion import Quaternion, _hamilton, _matrix_entries, _normalized
 from ._core import Goal, identity, public_names
@@ -192,7 +192,7 @@ def _():
 @identity(
     "expmap-rotvec-angle",
     E,
-    r"|\texttt{q.to\_rotvec()}| = 2\operatorname{atan2}(|\vec q|, |a|) \in [0, \pi]",
+    r"|\texttt{q.to\_rotvec()}| = 2\operatorname{atan2}(|\vec q|, |a|) \text{ (both branches)}",
     "cancel",
     covers=covers("Quaternion.to_rotvec", "matrix_to_rotvec"),
 )
@@ -208,8 +208,7 @@ def _():
     "expmap-rotvec-matrix-round-trip",
     E,
     r"\texttt{rotvec\_to\_matrix}(\texttt{q.to\_rotvec()}) = R(q) \text{ for } q \ne 0,"
-    r"\ \vec q \ne 0 \text{ (with } \texttt{from\_matrix}\text{'s branches: }"
-    r"\texttt{matrix\_to\_rotvec} \text{ inverts } \texttt{rotvec\_to\_matrix})",
+    r"\ \vec q \ne 0 \text{ (both sign branches)}",
     "trig",
     covers=covers("matrix_to_rotvec", "rotvec_to_matrix"),
 )
@@ -249,8 +248,8 @@ def _():
     "expmap-matrix-exponential",
     E,
     r"R(\theta) = I + \sin\theta\,[n]_\times + (1 - \cos\theta)[n]_\times^2 \text{ solves }"
-    r" \tfrac{dR}{d\theta} = [n]_\times R,\ R(0) = I\text{: it is } e^{\theta [n]_\times}"
-    r"\text{, and so is } \texttt{rotvec\_to\_matrix}(\theta n)",
+    r" \tfrac{dR}{d\theta} = [n]_\times R,\ R(0) = I"
+    r" \text{ (the equation whose one solution is } e^{\theta [n]_\times})",
     "trig",
     subs={sp.Symbol("theta", real=True): 2 * THETA_HALF},
     covers=covers("rotvec_to_matrix", "axis_angle_to_matrix"),
@@ -282,8 +281,8 @@ def _():
 @identity(
     "expmap-exp-ode",
     E,
-    r"E(t) = \exp(t q) \text{ solves } \dot E = q E,\ E(0) = 1 \text{, so } \exp q = "
-    r"\textstyle\sum_k q^k/k! \text{ (}\vec q \ne 0\text{)}",
+    r"E(t) = \exp(t q) \text{ solves } \dot E = q E,\ E(0) = 1 \text{ (the equation whose one"
+    r" solution is } \textstyle\sum_k t^k q^k/k!\text{), for } \vec q \ne 0",
     "trig",
     subs={t: u / S},
     covers=covers("Quaternion.exp"),
@@ -326,7 +325,7 @@ def _power_angle(exprs):
     E,
     r"q^t = |q|^t\Bigl(\tfrac{\sin((1-t)\Omega)}{\sin\Omega} 1 + \tfrac{\sin t\Omega}{\sin\Omega}"
     r" \tfrac{q}{|q|}\Bigr),\ \Omega = \operatorname{atan2}(|\vec q|, a)"
-    r"\text{: so } \operatorname{slerp}(q_0, q_1; t) = q_0 (q_0^* q_1)^t",
+    r"\text{: the power is slerp from 1 to } q/|q|",
     "trig",
     subs={t: u / phi},
     covers=covers("Quaternion.__pow__", "interpolate"),
@@ -342,9 +341,7 @@ def _():
 @identity(
     "expmap-power-derivative",
     E,
-    r"\tfrac{d}{dt} q^t = q^t \log q = (\log q)\, q^t"
-    r"\text{, so the tangent of } q_0 (q_0^* q_1)^t \text{ at } t = 0 \text{ is } "
-    r"q_0 \log(q_0^* q_1)",
+    r"\tfrac{d}{dt} q^t = q^t \log q = (\log q)\, q^t \text{ for } \vec q \ne 0",
     "trig",
     subs={t: u / phi},
     covers=covers("Quaternion.__pow__", "Quaternion.log", "interpolate"),
@@ -379,6 +376,27 @@ def _():
     unit = p[0] ** 2 + p[1] ** 2 + p[2] ** 2 + p[3] ** 2 - 1
     return Goal(
         [x - y for x, y in zip(at0, p, strict=True)] + [x - y for x, y in zip(at1, Q, strict=True)],
+        [unit],
+    )
+
+
+@identity(
+    "expmap-squad-keys",
+    E,
+    r"\operatorname{squad}(k_0, k_1, s_0, s_1; h) \text{ is } k_0 \text{ at } h = 0 "
+    r"\text{ and } k_1 \text{ at } h = 1 \text{ (} |k_0| = 1\text{, any control points)}",
+    "trig",
+    covers=covers("interpolate"),
+)
+def _():
+    k0 = sp.symbols("a0 b0 c0 d0", real=True)
+    s0, s1 = sp.symbols("a2 b2 c2 d2", real=True), sp.symbols("a3 b3 c3 d3", real=True)
+    at0 = _squad(XSP, *k0, *Q, *s0, *s1, sp.Integer(0))
+    at1 = [tidy(sp.expand_trig(x)) for x in _squad(XSP, *k0, *Q, *s0, *s1, sp.Integer(1))]
+    unit = sum(x * x for x in k0) - 1
+    return Goal(
+        [x - y for x, y in zip(at0, k0, strict=True)]
+        + [x - y for x, y in zip(at1, Q, strict=True)],
         [unit],
     )
 
@@ -473,8 +491,8 @@ def _():
     "kinematics-exact-step",
     K,
     r"E(t) = \texttt{from\_rotvec}(\omega t) \text{ solves } \dot E = \tfrac12 \omega E = "
-    r"\tfrac12 E\, \omega,\ E(0) = 1 \text{: the step of } \texttt{integrate\_angular\_velocity}"
-    r" \text{ is exact for constant } \omega",
+    r"\tfrac12 E\, \omega,\ E(0) = 1 \text{ (the step of }"
+    r" \texttt{integrate\_angular\_velocity})",
     "trig",
     subs={t: 2 * u / sp.sqrt(B)},
     covers=covers("integrate_angular_velocity"),
@@ -535,7 +553,7 @@ def _chordal2(q, p) -> sp.Expr:
 @identity(
     "many-chordal-dot",
     M,
-    r"q, p \ne 0:\ \|R(q) - R(p)\|_F^2 = 8\bigl(1 - (\hat q \cdot \hat p)^2\bigr)"
+    r"q, p \ne 0:\ \lVert R(q) - R(p)\rVert_F^2 = 8\bigl(1 - (\hat q \cdot \hat p)^2\bigr)"
     r" = 8\bigl(1 - \hat p^\mathsf{T} (\hat q \hat q^\mathsf{T}) \hat p\bigr),\ "
     r"\hat q = q/|q|\text{: the loss of the mean}",
     "cancel",
@@ -553,8 +571,8 @@ def _():
 @identity(
     "many-chordal-angle",
     M,
-    r"\sin^2(\theta/2) = 1 - (\hat q \cdot \hat p)^2,\ \theta = \texttt{angle\_between}(q, p)"
-    r"\text{, so } \|R(q) - R(p)\|_F = 2\sqrt2 \sin(\theta/2) \text{ (both branches)}",
+    r"\sin^2(\theta/2) = 1 - (\hat q \cdot \hat p)^2 \text{ for } "
+    r"\theta = \texttt{angle\_between}(q, p) \text{ (both branches)}",
     "cancel",
     covers=covers("angle_between"),
 )
@@ -628,8 +646,7 @@ def _():
     "many-shoemake-uniform",
     M,
     r"\det(J^\mathsf{T} J) = \tfrac14 \text{ for } J = \partial q / \partial(u_1, \alpha, \beta)"
-    r"\text{: Shoemake's map stretches every volume alike, so uniform } u "
-    r"\text{ gives uniform } q \text{ on } S^3",
+    r"\text{: Shoemake's map stretches every 3-volume by the same factor}",
     "trig",
     covers=covers("Quaternion.random"),
 )
