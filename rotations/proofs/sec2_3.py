@@ -1,5 +1,7 @@
 """Section 2.3 of the notes: axis and angle from q, the double cover, the cost of products."""
 
+import functools
+
 import sympy as sp
 
 from .. import axis_angle_to_matrix
@@ -156,16 +158,20 @@ def tidy_roots(e):
     """Write every radicand in one canonical form, expanded and cancelled (an exact rewriting):
     √(B/B) becomes 1, and one radicand written two ways becomes one root."""
 
-    def canonical(base):
-        if base.has(sp.sin, sp.cos):  # sin² + cos² under a root is 1
-            base = sp.trigsimp(base)
-        num, den = sp.fraction(sp.cancel(sp.together(base)))
-        return sp.expand(num) / sp.expand(den)
-
     return sp.sympify(e).replace(
         lambda x: x.is_Pow and x.exp.is_Rational and x.exp.q == 2,
-        lambda x: canonical(x.base) ** x.exp,
+        lambda x: _canonical_radicand(x.base) ** x.exp,
     )
+
+
+@functools.lru_cache(maxsize=4096)
+def _canonical_radicand(base):
+    if base.has(sp.sin, sp.cos):  # sin² + cos² under a root is 1
+        base = sp.trigsimp(base)
+    if base.is_polynomial():
+        return sp.expand(base)
+    num, den = sp.fraction(sp.cancel(sp.together(base)))
+    return sp.expand(num) / sp.expand(den)
 
 
 def _rotation_of(q: Quaternion) -> list:
