@@ -154,7 +154,9 @@ def _cells(path: Path):
 
 
 def _index(cells, needle: str) -> int:
-    return next(i for i, c in enumerate(cells) if c.cell_type == "code" and needle in c.source)
+    found = [i for i, c in enumerate(cells) if c.cell_type == "code" and needle in c.source]
+    assert found, f"{CHAPTER} has no code cell with {needle!r}; the test needs one"
+    return found[0]
 
 
 def test_chapter_opens_renders_and_runs_as_a_notebook(lab, page):
@@ -165,10 +167,12 @@ def test_chapter_opens_renders_and_runs_as_a_notebook(lab, page):
     first_check = _index(cells, "check(")
     explorer = _index(cells, "_explorer(")
     ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    (ARTIFACTS / "lab-failure.png").unlink(missing_ok=True)
     try:
         page.goto(f"{base}/lab/tree/{CHAPTER}?token={TOKEN}")
         # a notebook, every cell of the chapter in it, and no text editor
-        page.locator(".jp-NotebookPanel .jp-Notebook").first.wait_for()
+        page.locator(".jp-NotebookPanel .jp-Notebook, .jp-FileEditor").first.wait_for()
+        assert page.locator(".jp-FileEditor").count() == 0, "the chapter opened as text"
         page.wait_for_function(
             "n => document.querySelectorAll('.jp-NotebookPanel .jp-Cell').length === n",
             arg=len(cells),
