@@ -6,7 +6,8 @@ integers) and decided by one of these methods:
 ``expand``
     A polynomial identity: every residual expands to 0.
 ``cancel``
-    A rational identity: every residual cancels to 0 (``together`` then ``cancel``).
+    A rational identity: every residual cancels to 0 (``together`` then ``cancel``), so it
+    is 0 wherever its denominators are not.
 ``groebner``
     An identity that holds on a variety, such as unit quaternions: the numerator :math:`N`
     of every residual lies in the ideal of the relations :math:`g_i` (for example
@@ -289,6 +290,8 @@ def _entries(residuals, what: str = "residual") -> list:
 
 def _fraction(e) -> tuple[sp.Expr, sp.Expr]:
     """``(numerator, denominator)`` of ``e`` over one denominator, the numerator expanded."""
+    if not any(p.exp.is_negative for p in e.atoms(sp.Pow)):
+        return sp.expand(e), sp.S.One  # a polynomial in its atoms: no together needed
     num, den = sp.fraction(sp.together(e))
     return sp.expand(num), den
 
@@ -370,21 +373,25 @@ def _polynomials(exprs: list, first: list):
     from sympy.polys.polytools import parallel_poly_from_expr
     from sympy.polys.rings import PolyRing
 
-    nonconstant = [e for e in exprs if not e.is_number]
-    found = (
-        set(parallel_poly_from_expr(nonconstant, domain=sp.QQ)[1].gens) if nonconstant else set()
-    )
+    nonconstant = [k for k, e in enumerate(exprs) if not e.is_number]
+    found: tuple = ()
+    if nonconstant:
+        polys, opt = parallel_poly_from_expr([exprs[k] for k in nonconstant], domain=sp.QQ)
+        found = tuple(opt.gens)
     gens = [g for g in first if g in found]
-    gens += sorted(found - set(gens), key=sp.default_sort_key)
+    gens += sorted(set(found) - set(gens), key=sp.default_sort_key)
     if not gens:
         gens = [sp.Dummy("x")]
+    where = [found.index(g) if g in found else None for g in gens]
     symbols = [g if g.is_Symbol else sp.Dummy() for g in gens]
     ring = PolyRing(symbols, sp.QQ, lex)
-    polys = [
-        ring.from_dict(sp.Poly(e, *gens, domain=sp.QQ).as_dict()) if not e.is_number else ring(e)
-        for e in exprs
-    ]
-    return ring, gens, polys
+    out = [ring(e) if e.is_number else None for e in exprs]
+    for k, poly in zip(nonconstant, polys if nonconstant else (), strict=True):
+        terms = {}
+        for monomial, coefficient in poly.rep.to_dict().items():
+            terms[tuple(0 if w is None else monomial[w] for w in where)] = coefficient
+        out[k] = ring.from_dict(terms)
+    return ring, gens, out
 
 
 def _modulo(method, residuals, assuming, subs) -> tuple[str, Certificate | None]:
@@ -495,10 +502,15 @@ def decide_built(
         raise Refused(f"the {method} method takes no relations")
     if subs and method != "trig":
         raise Refused(f"the {method} method takes no change of variables")
-    if method in ("expand", "cancel"):
-        simplify = sp.expand if method == "expand" else (lambda e: sp.cancel(sp.together(e)))
+    if method == "expand":
         for k, e in enumerate(exprs):
-            left = simplify(e)
+            left = sp.expand(e)
+            if left != 0:
+                return f"nonzero residual {k}: {sp.sstr(left)[:200]}", None
+        return "", None
+    if method == "cancel":
+        for k, e in enumerate(exprs):
+            left = sp.cancel(sp.together(e))
             if left != 0:
                 return f"nonzero residual {k}: {sp.sstr(left)[:200]}", None
         return "", None

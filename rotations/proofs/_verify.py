@@ -84,7 +84,7 @@ class Certificate:
 
 def _zero(e) -> bool:
     """True when the rational expression ``e`` is identically zero (over one denominator)."""
-    num, _ = sp.fraction(sp.together(e))
+    num, _ = sp.fraction(sp.together(e))  # e = num / den as rational functions
     return sp.expand(num) == 0
 
 
