@@ -463,7 +463,8 @@ def matrix_to_rotvec(R: ArrayLike, atol: float = ATOL) -> np.ndarray:
 
     The matrix logarithm: :math:`[\theta n]_\times = \log R`. Computed through
     :meth:`Quaternion.from_matrix <rotations.Quaternion.from_matrix>` (Shepperd's method,
-    accurate at every angle, half turns included) and :func:`to_rotvec`. At
+    accurate at every angle, half turns included) and
+    :meth:`Quaternion.to_rotvec <rotations.Quaternion.to_rotvec>`. At
     :math:`\theta = \pi` both :math:`\pm\pi n` are right; the one returned has its first
     nonzero component positive.
 

@@ -637,7 +637,7 @@ class Quaternion:
     def exp(self) -> Quaternion:
         r"""The exponential :math:`e^a \bigl(\cos|\vec q|,\ \sin|\vec q|\, \vec q / |\vec q|\bigr)`.
 
-        See :func:`rotations.expmap.exp`: any quaternion; :math:`e^a (1, \vec q)` for
+        See ``rotations.expmap.exp``: any quaternion; :math:`e^a (1, \vec q)` for
         :math:`\vec q = 0`. The exponential of the pure quaternion
         :math:`(0, \tfrac\theta2 n)` is the turn :math:`q(n, \theta)`.
 
@@ -654,7 +654,7 @@ class Quaternion:
         r"""The principal logarithm :math:`\bigl(\ln|q|,\ \varphi\, \vec q / |\vec q|\bigr)`,
         :math:`\varphi = \operatorname{atan2}(|\vec q|, a) \in [0, \pi]`.
 
-        See :func:`rotations.expmap.log`: any nonzero quaternion; a negative real
+        See ``rotations.expmap.log``: any nonzero quaternion; a negative real
         :math:`q` is refused (its logarithm is ambiguous) with a ``ValueError``.
 
         Examples
@@ -669,7 +669,7 @@ class Quaternion:
     def __pow__(self, t) -> Quaternion:
         r"""The real power ``q ** t`` :math:`= \exp(t \log q)`; ``t`` may be an array.
 
-        See :func:`rotations.expmap.power`. For a unit :math:`q = q(n, \theta)`,
+        See ``rotations.expmap.power``. For a unit :math:`q = q(n, \theta)`,
         :math:`q^t = q(n, t\theta)`; :math:`q^2 = q q`.
 
         Examples
@@ -689,7 +689,7 @@ class Quaternion:
         r"""The unit quaternion :math:`\exp(v/2) = (\cos\frac\theta2, \sin\frac\theta2\, v/\theta)`
         of the rotation vector :math:`v = \theta n`.
 
-        See :func:`rotations.expmap.from_rotvec`: batches ``(..., 3)`` or three sympy
+        See ``rotations.expmap.from_rotvec``: batches ``(..., 3)`` or three sympy
         expressions; exact for tiny angles.
 
         Examples
@@ -705,7 +705,7 @@ class Quaternion:
         r"""The rotation vector :math:`\theta n`, :math:`\theta \in [0, \pi]` (as scipy's
         ``as_rotvec``).
 
-        See :func:`rotations.expmap.to_rotvec`.
+        See ``rotations.expmap.to_rotvec``.
 
         Examples
         --------
@@ -720,7 +720,7 @@ class Quaternion:
     def random(cls, size=None, rng=None) -> Quaternion:
         r"""Uniformly distributed random rotations (Shoemake's method).
 
-        See :func:`rotations.many.random`: ``size`` is ``None`` (one) or a batch shape;
+        See ``rotations.many.random``: ``size`` is ``None`` (one) or a batch shape;
         ``rng`` a seed or a ``numpy.random.Generator``, so results are reproducible.
 
         Examples
