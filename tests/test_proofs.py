@@ -19,7 +19,7 @@ from rotations.proofs._core import METHODS, Identity, decide
 
 @pytest.fixture(scope="module")
 def results():
-    return proofs.check_all()
+    return proofs.check_all(processes=2)
 
 
 def test_everything_is_proven(results):
@@ -43,8 +43,14 @@ def test_sections_and_unknowns():
     assert {i.section for i in proofs.catalogue("2.2")} == {"2.2"}
     with pytest.raises(KeyError, match="valid sections"):
         proofs.catalogue("9.9")
-    with pytest.raises(KeyError, match="valid ids"):
+    with pytest.raises(KeyError, match=r"valid ids: 1\.1-plane-sign, .*in all: --list"):
         proofs.check("no-such-identity")
+
+
+def test_catalogue_in_the_order_of_the_notes():
+    sections = [i.section for i in proofs.catalogue()]
+    assert sections == sorted(sections, key=proofs.SECTIONS.index)
+    assert proofs.SECTIONS[:5] == ("1.1", "1.2", "2.1", "2.2", "2.3")
 
 
 @pytest.mark.parametrize(
@@ -123,8 +129,7 @@ def test_planted_sign_error_is_caught(monkeypatch, target, replacement, must_fai
         monkeypatch.setattr(quaternion_module, "_hamilton", replacement)
     else:
         monkeypatch.setattr(rot.Quaternion, target, replacement)
-    failed = {r.id for r in proofs.check_all() if not r.holds}
-    assert must_fail in failed
+    assert not proofs.check(must_fail).holds
 
 
 def test_planted_error_in_euler_extraction_is_caught(monkeypatch):
@@ -204,7 +209,7 @@ def test_counts_are_counted_on_the_library():
 
 
 def test_cli_runs_a_section(capsys):
-    assert main(["--section", "2.1"]) == 0
+    assert main(["--section", "2.1", "--processes", "1"]) == 0
     out = capsys.readouterr().out
     assert re.search(r"^(\d+) identities checked: \1 proven, 0 failed \(\d+\.\d s\)$", out, re.M)
 
@@ -213,8 +218,22 @@ def test_cli_markdown_and_list(capsys):
     assert main(["--markdown", "--id", "2.2-p9-composition"]) == 0
     out = capsys.readouterr().out
     assert out.startswith("| id | section |") and "`2.2-p9-composition`" in out
+    assert "| function or method | proved by |" in out and "`Quaternion.conj`" in out
     assert main(["--list", "--section", "1.2"]) == 0
     assert "1.2-trace" in capsys.readouterr().out
+
+
+def test_cli_list_keeps_the_order_of_the_notes(capsys):
+    assert main(["--list"]) == 0
+    listed = [line.split()[0] for line in capsys.readouterr().out.splitlines()]
+    assert listed == [i.id for i in proofs.catalogue()]
+    sections = [proofs._core.registry()[i].section for i in listed]
+    assert sections == sorted(sections, key=proofs.SECTIONS.index)
+    assert main(["--list", "--id", "2.1-norm", "--id", "1.1-plane-sign"]) == 0
+    assert [line.split()[0] for line in capsys.readouterr().out.splitlines()] == [
+        "1.1-plane-sign",
+        "2.1-norm",
+    ]
 
 
 def test_cli_unknown_names(capsys):
@@ -224,28 +243,108 @@ def test_cli_unknown_names(capsys):
     assert "valid sections: 1.1, 1.2, 2.1, 2.2, 2.3" in capsys.readouterr().err
 
 
+def test_cli_id_outside_its_section(capsys):
+    assert main(["--section", "2.1", "--id", "2.2-p1-norm"]) == 2
+    err = capsys.readouterr().err
+    assert "'2.2-p1-norm' is in section '2.2', not in '2.1'" in err
+    assert main(["--section", "2.2", "--id", "2.2-p1-norm", "--list"]) == 0
+
+
 def test_cli_failure_exit_code(monkeypatch, capsys):
     monkeypatch.setattr(quaternion_module, "_hamilton", _bad_product)
-    assert main(["--section", "2.1"]) == 1
+    assert main(["--section", "2.1", "--processes", "1"]) == 1
     assert "FAILED" in capsys.readouterr().err
 
 
+def test_cli_verifies_certificates(capsys):
+    assert main(["--verify-certificates", "--section", "2.2", "--processes", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "certificate" in out.splitlines()[0]
+    assert re.search(r"^2\.2-unit-is-rotation .* re-verified$", out, re.M)
+    assert re.search(r"^2\.2-p1-norm .* none needed$", out, re.M)
+    assert re.search(r"^(\d+) certificates re-verified, 0 missing or failed$", out, re.M)
+
+
+def test_cli_reports_a_certificate_that_fails(monkeypatch, capsys):
+    from rotations.proofs import _verify
+
+    monkeypatch.setattr(_verify, "verify", lambda cert: "a step fails")
+    assert main(["--verify-certificates", "--id", "2.2-unit-is-rotation"]) == 1
+    captured = capsys.readouterr()
+    assert "CERTIFICATE 2.2-unit-is-rotation: FAILED: a step fails" in captured.err
+    assert "0 certificates re-verified, 1 missing or failed" in captured.out
+
+
+def test_workers_are_spawned_where_fork_is_missing(monkeypatch):
+    import multiprocessing
+
+    monkeypatch.setattr(multiprocessing, "get_all_start_methods", lambda: ["spawn"])
+    assert proofs._context().get_start_method() == "spawn"
+    results = proofs.check_all("2.1", processes=2)
+    assert [r.id for r in results] == [i.id for i in proofs.catalogue("2.1")]
+    assert all(r.holds for r in results)
+
+
 def test_whole_catalogue_as_a_module():
+    """``python -m rotations.proofs --verify-certificates``: every identity proven, every
+    certificate re-verified."""
     import subprocess
     import sys
 
-    out = subprocess.run([sys.executable, "-m", "rotations.proofs"], capture_output=True, text=True)
+    out = subprocess.run(
+        [sys.executable, "-m", "rotations.proofs", "--verify-certificates", "--processes", "2"],
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
     assert out.returncode == 0, out.stderr
-    last = out.stdout.strip().splitlines()[-1]
-    n = int(last.split()[0])
-    assert last.startswith(f"{n} identities checked: {n} proven, 0 failed") and n >= 45
-    assert math.isfinite(float(last.rsplit("(", 1)[1].split()[0]))
+    checked, certified = out.stdout.strip().splitlines()[-2:]
+    n = int(checked.split()[0])
+    assert checked.startswith(f"{n} identities checked: {n} proven, 0 failed") and n >= 45
+    assert math.isfinite(float(checked.rsplit("(", 1)[1].split()[0]))
+    assert re.fullmatch(r"\d+ certificates re-verified, 0 missing or failed", certified)
 
 
 def test_report_shows_a_table():
     rep = proofs.report("2.2-p1-norm", "2.1-inverse")
     assert rep.holds and len(rep) == 2
     text = rep._repr_markdown_()
-    assert text.startswith("| identity | statement |") and "2 identities checked: 2 proven" in text
+    assert text.startswith("| identity | statement | method | verdict |\n|---|---|---|---|\n")
+    assert "seconds" not in text and " s)" not in text
+    assert "2 identities checked: 2 proven" in text
     assert "\\|q\\|" in text  # pipes in statements are escaped for the table
     assert len(proofs.report(section="2.3")) == len(proofs.catalogue("2.3"))
+
+
+# --- the table of what is proved ----------------------------------------------------------
+
+
+def test_public_names():
+    names = proofs._core.public_names()
+    for name in rot.__all__:
+        if callable(getattr(rot, name)) and not isinstance(getattr(rot, name), type):
+            assert name in names
+    assert {"Quaternion.to_matrix", "Quaternion.from_matrix", "Quaternion.__mul__"} <= set(names)
+    assert "Quaternion.__pow__" in names and "Quaternion.__repr__" not in names
+    assert "SEQUENCES" not in names and "Quaternion._like" not in names
+    assert set(proofs.NOT_PROVED) <= set(names)  # nothing stale in the list
+
+
+def test_every_covers_name_is_public():
+    names = set(proofs._core.public_names())
+    for ident in proofs.catalogue():
+        assert set(ident.covers) <= names, ident.id
+
+
+def test_coverage_table_lists_every_public_name():
+    rows = proofs.coverage()
+    assert [n for n, _, _ in rows] == proofs._core.public_names()
+    text = proofs.coverage_markdown()
+    assert "`nearest_rotation` | tested, not proved: an SVD" in text
+    for name, ids, note in rows:
+        assert not (ids and note), f"{name} is covered by {ids} and listed as not proved"
+
+
+def test_every_public_name_is_proved_or_explained():
+    missing = [n for n, ids, note in proofs.coverage() if not ids and not note]
+    assert missing == []

@@ -176,24 +176,62 @@ def _cell(text: str) -> str:
 class Report(list):
     """A list of :class:`Result` that a notebook shows as a table.
 
-    The table has the columns identity, statement, method and verdict; the time each
-    decision took is in the results (``seconds``), not in the table.
+    The table has the columns identity, statement, method and verdict, and a column
+    certificate when ``certificates`` (the statuses of :func:`certify`) are given; the
+    time each decision took and why one failed are in :meth:`details`.
     """
 
-    def _repr_markdown_(self) -> str:
-        lines = ["| identity | statement | method | verdict |", "|---|---|---|---|"]
-        for r in self:
-            verdict = "✔ proven" if r.holds else "✘ **failed**"
-            lines.append(f"| `{r.id}` | ${_cell(r.statement)}$ | {r.method} | {verdict} |")
+    def __init__(self, results=(), certificates=None):
+        super().__init__(results)
+        self.certificates = None if certificates is None else list(certificates)
+        if self.certificates is not None and len(self.certificates) != len(self):
+            raise ValueError("one certificate status per result is needed")
+
+    def section(self, name: str) -> Report:
+        """The results of one section, in order."""
+        keep = [k for k, r in enumerate(self) if r.section == name]
+        statuses = None if self.certificates is None else [self.certificates[k] for k in keep]
+        return Report([self[k] for k in keep], statuses)
+
+    def summary(self) -> str:
         proven = sum(r.holds for r in self)
-        lines.append(
-            f"\n{len(self)} identities checked: {proven} proven, {len(self) - proven} failed"
-        )
+        text = f"{len(self)} identities checked: {proven} proven, {len(self) - proven} failed"
+        if self.certificates is not None:
+            n = self.certificates.count("re-verified")
+            text += f"; {n} certificate{'s' if n != 1 else ''} re-verified"
+        return text
+
+    def _repr_markdown_(self) -> str:
+        head = "| identity | statement | method | verdict |"
+        if self.certificates is not None:
+            head += " certificate |"
+        lines = [head, "|---" * head.count(" | ") + "|---|"]
+        for k, r in enumerate(self):
+            verdict = "✔ proven" if r.holds else "✘ **failed**"
+            row = f"| `{r.id}` | ${_cell(r.statement)}$ | {r.method} | {verdict} |"
+            if self.certificates is not None:
+                status = self.certificates[k]
+                row += " ✔ re-verified |" if status == "re-verified" else (
+                    " not needed |" if status == "none needed" else f" ✘ **{_cell(status)}** |"
+                )  # fmt: skip
+            lines.append(row)
+        lines.append("\n" + self.summary())
+        return "\n".join(lines)
+
+    def details(self) -> str:
+        """A Markdown table of the time each decision took, and why any failed."""
+        lines = ["| identity | seconds | detail |", "|---|---|---|"]
+        for r in self:
+            lines.append(f"| `{r.id}` | {r.seconds:.2f} | {_cell(r.detail) or '—'} |")
         return "\n".join(lines)
 
     @property
     def holds(self) -> bool:
-        return all(r.holds for r in self)
+        """Every identity proven (and, with certificates, every certificate re-verified)."""
+        ok = all(r.holds for r in self)
+        if self.certificates is not None:
+            ok = ok and all(s in ("re-verified", "none needed") for s in self.certificates)
+        return ok
 
 
 def report(*ids: str, section: str | None = None, processes: int | None = None) -> Report:

@@ -242,7 +242,7 @@ def public_names() -> list[str]:
         obj = getattr(rotations, name)
         if inspect.isfunction(obj):
             names.append(name)
-    operators = {"__add__", "__sub__", "__neg__", "__mul__", "__rmul__", "__truediv__"}
+    operators = {"__add__", "__sub__", "__neg__", "__mul__", "__rmul__", "__truediv__", "__pow__"}
     for name, obj in vars(rotations.Quaternion).items():
         if name.startswith("_") and name not in operators:
             continue
