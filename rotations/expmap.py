@@ -117,17 +117,22 @@ def _length(xp, x, y, z):
 
 
 def _exp(xp, a, b, c, d, real=None) -> tuple:
-    r"""exp(a + v) = e^a (cos|v|, sin|v| v / |v|). Branch ``real`` (v = 0): e^a (1, v)."""
+    r"""exp(a + v) = e^a (cos|v|, sin|v| v / |v|).
+
+    Branch ``real`` (v = 0): the division by |v| = 0 is replaced by one, so the vector part is
+    0 · v = 0, the limit.
+    """
     s = _length(xp, b, c, d)
     if real is None:
         real = s == 0
     e = xp.exp(a)
-    k = xp.where(real, e, e * xp.sin(s) / xp.where(real, 1, s))
+    k = e * xp.sin(s) / xp.where(real, 1, s)
     return e * xp.cos(s), k * b, k * c, k * d
 
 
 def _log(xp, a, b, c, d, real=None) -> tuple:
-    r"""log q = (ln|q|, φ v / |v|), φ = atan2(|v|, a). Branch ``real`` (v = 0): (ln|q|, v / a).
+    r"""log q = (ln|q|, φ v / |v|), φ = atan2(|v|, a). Branch ``real`` (v = 0, a > 0): the
+    division by |v| = 0 is replaced by one, and the vector part is φ v = 0.
 
     Computed on f q (f a power of two, 1 unless |q|² leaves the float range): the angle and
     the direction do not change, and ln|q| = ½ ln|f q|² − ln f.
@@ -143,7 +148,7 @@ def _log(xp, a, b, c, d, real=None) -> tuple:
             "unit vector n, so no logarithm is chosen; pass a quaternion that is not a negative "
             "real number"
         )
-    k = xp.where(real, 1 / xp.where(real, a, 1), xp.atan2(s, a) / xp.where(real, 1, s))
+    k = xp.atan2(s, a) / xp.where(real, 1, s)
     # ln|q| = ½ ln|f q|² − ln f. On symbols f = 1 and ln f = 0, so no proof sees the sign of
     # the last term; the tests check it on quaternions of norm 1e-300 and 1e300
     return xp.log(n2) / 2 - xp.log(f), k * b, k * c, k * d
@@ -152,8 +157,9 @@ def _log(xp, a, b, c, d, real=None) -> tuple:
 def _power(xp, a, b, c, d, t, real=None) -> tuple:
     r"""q^t = exp(t log q) = |q|^t (cos tφ, sin tφ v / |v|), φ = atan2(|v|, a).
 
-    Branch ``real`` (v = 0): |q|^t cos(tφ) (1, t v / a), the limit; for a negative real q it
-    is the power of (−1)^t, defined for integers t only.
+    Branch ``real`` (v = 0): the division by |v| = 0 is replaced by one, the vector part is 0,
+    and the real part |q|^t cos(tφ) is the power of a real number (for a negative one,
+    cos(tπ) = (−1)^t, defined for integers t only).
     """
     f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
     _nonzero(n2, "logarithm (q ** t is exp(t log q))")
@@ -168,24 +174,29 @@ def _power(xp, a, b, c, d, t, real=None) -> tuple:
     phi = xp.atan2(s, a)
     m = n2 ** (t / 2) / f**t  # |q|^t
     w = m * xp.cos(t * phi)
-    k = xp.where(real, w * t / xp.where(real, a, 1), m * xp.sin(t * phi) / xp.where(real, 1, s))
+    k = m * xp.sin(t * phi) / xp.where(real, 1, s)
     return w, k * b, k * c, k * d
 
 
 def _rotvec_quaternion(xp, x, y, z, zero=None) -> tuple:
-    r"""(cos θ/2, sin(θ/2) v / θ) with θ = |v|. Branch ``zero`` (v = 0): (cos θ/2, v / 2)."""
+    r"""(cos θ/2, sin(θ/2) v / θ) with θ = |v|.
+
+    Branch ``zero`` (v = 0): the division by θ = 0 is replaced by one, giving (1, 0). Where
+    v ≠ 0, θ > 0 however small v is (the length is rescaled), and sin(θ/2)/θ keeps all digits.
+    """
     theta = _length(xp, x, y, z)
     if zero is None:
         zero = theta == 0
-    k = xp.where(zero, 1, 2 * xp.sin(theta / 2) / xp.where(zero, 1, theta)) / 2
-    return xp.cos(theta / 2), k * x, k * y, k * z
+    half = theta / 2
+    k = xp.sin(half) / xp.where(zero, 1, theta)
+    return xp.cos(half), k * x, k * y, k * z
 
 
 def _quaternion_rotvec(xp, a, b, c, d, negative=None, real=None) -> tuple:
     r"""θ n with θ = 2 atan2(|v|, |a|) ∈ [0, π] and n = ±v / |v| (the sign of a).
 
     Branch ``negative`` (a < 0): the rotation vector of −q, the same rotation. Branch
-    ``real`` (v = 0): 2 v / a, the limit.
+    ``real`` (v = 0): the division by |v| = 0 is replaced by one, giving 0.
     """
     f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
     _nonzero(n2, "rotation")
@@ -195,9 +206,7 @@ def _quaternion_rotvec(xp, a, b, c, d, negative=None, real=None) -> tuple:
     if real is None:
         real = s == 0
     sign = xp.where(negative, -1, 1)
-    k = xp.where(
-        real, 2 / xp.where(real, a, 1), 2 * sign * xp.atan2(s, sign * a) / xp.where(real, 1, s)
-    )
+    k = 2 * sign * xp.atan2(s, sign * a) / xp.where(real, 1, s)
     return k * b, k * c, k * d
 
 
@@ -234,7 +243,7 @@ def exp(q: Quaternion) -> Quaternion:
 
     .. math:: \exp q = e^a \Bigl(\cos\theta,\ \frac{\sin\theta}{\theta}\, \vec v\Bigr),
 
-    and :math:`\exp q = e^a (1, \vec v)` for :math:`\vec v = 0` (the limit: no 0/0). The
+    and :math:`\exp q = (e^a, \vec 0)` for :math:`\vec v = 0` (the limit: no 0/0). The
     exponential of a pure quaternion :math:`(0, \tfrac\theta2 n)`, :math:`|n| = 1`, is the
     unit quaternion :math:`q(n, \theta)` of the turn by :math:`\theta` about :math:`n`.
 
@@ -258,7 +267,7 @@ def exp(q: Quaternion) -> Quaternion:
     array([0.70710678, 0.        , 0.        , 0.70710678])
     """
     q = _quaternion(q)
-    if not q.symbolic and np.max(q.a) > _EXP_MAX:
+    if not q.symbolic and np.size(q.a) and np.max(q.a) > _EXP_MAX:
         raise ValueError(
             f"exp(q) overflows: the real part of q exceeds log(largest float) ≈ {_EXP_MAX:.2f}"
         )
@@ -274,7 +283,7 @@ def log(q: Quaternion) -> Quaternion:
 
     .. math:: \log q = \Bigl(\ln|q|,\ \frac{\varphi}{|\vec v|}\, \vec v\Bigr),
 
-    and :math:`\log q = (\ln a, \vec v / a)` for :math:`\vec v = 0`, :math:`a > 0`. For a
+    and :math:`\log q = (\ln a, \vec 0)` for :math:`\vec v = 0`, :math:`a > 0`. For a
     unit :math:`q = q(n, \theta)` with :math:`\theta \in [0, 2\pi)` this is
     :math:`(0, \tfrac\theta2 n)`.
 
@@ -359,7 +368,7 @@ def from_rotvec(v: ArrayLike) -> Quaternion:
     .. math:: q = \Bigl(\cos\frac\theta2,\ \frac{\sin(\theta/2)}{\theta}\, v\Bigr),
               \qquad \theta = |v|,
 
-    and :math:`q = (1, v/2)` for :math:`v = 0` (no 0/0; a tiny angle keeps all its digits).
+    and :math:`q = 1` for :math:`v = 0` (no 0/0; a tiny angle keeps all its digits).
 
     Parameters
     ----------
@@ -391,7 +400,7 @@ def to_rotvec(q: Quaternion):
 
     .. math:: \theta n = \frac{2\operatorname{atan2}(|\vec v|, a)}{|\vec v|}\, \vec v,
 
-    and :math:`2\vec v / a` for :math:`\vec v = 0`. A non-unit :math:`q` gives the rotation
+    and :math:`0` for :math:`\vec v = 0`. A non-unit :math:`q` gives the rotation
     vector of :math:`q / |q|`. At :math:`\theta = \pi` (:math:`a = 0`) both :math:`\pm\pi n`
     are right; the sign of :math:`\vec v` is kept. This is the convention of scipy's
     ``Rotation.as_rotvec``.

@@ -39,10 +39,12 @@ def _outer(xp, a, b, c, d) -> tuple:
     r"""The ten entries of :math:`q q^\mathsf{T} / |q|^2` on and above the diagonal, row by row."""
     f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
     _nonzero(n2, "rotation")
-    return (a * a / n2, a * b / n2, a * c / n2, a * d / n2,
-            b * b / n2, b * c / n2, b * d / n2,
-            c * c / n2, c * d / n2,
-            d * d / n2)  # fmt: skip
+    r = 1 / n2
+    ar, br, cr, dr = a * r, b * r, c * r, d * r
+    return (a * ar, a * br, a * cr, a * dr,
+            b * br, b * cr, b * dr,
+            c * cr, c * dr,
+            d * dr)  # fmt: skip
 
 
 def _davenport(xp, b11, b12, b13, b21, b22, b23, b31, b32, b33) -> tuple:
@@ -218,7 +220,7 @@ def mean(q: Quaternion, weights: ArrayLike | None = None) -> Quaternion:
     upper = np.zeros(10)  # Σ w q qᵀ/|q|², accumulated block by block
     for start in range(0, len(w), BLOCK):
         block = slice(start, start + BLOCK)
-        upper += np.array([w[block] @ e for e in _outer(XNP, *(x[block] for x in comps))])
+        upper += np.stack(_outer(XNP, *(x[block] for x in comps))) @ w[block]
     M = np.zeros((4, 4))
     M[np.triu_indices(4)] = upper
     M = M + np.triu(M, 1).T

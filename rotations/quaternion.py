@@ -637,7 +637,7 @@ class Quaternion:
     def exp(self) -> Quaternion:
         r"""The exponential :math:`e^a \bigl(\cos|\vec q|,\ \sin|\vec q|\, \vec q / |\vec q|\bigr)`.
 
-        See ``rotations.expmap.exp``: any quaternion; :math:`e^a (1, \vec q)` for
+        See ``rotations.expmap.exp``: any quaternion; :math:`(e^a, \vec 0)` for
         :math:`\vec q = 0`. The exponential of the pure quaternion
         :math:`(0, \tfrac\theta2 n)` is the turn :math:`q(n, \theta)`.
 

@@ -308,6 +308,16 @@ def test_large_batches_are_blocked(monkeypatch):
     assert np.array_equal(q.log()[n - 3].to_array(), [0, 0, 0, 0])
 
 
+def test_empty_batches_give_empty_results():
+    empty = Quaternion.from_array(np.zeros((0, 4)))
+    assert Quaternion.from_rotvec(np.zeros((0, 3))).shape == (0,)
+    assert empty.to_rotvec().shape == (0, 3)
+    assert empty.exp().shape == empty.log().shape == (empty**2).shape == (0,)
+    assert rot.rotvec_to_matrix(np.zeros((0, 3))).shape == (0, 3, 3)
+    assert rot.matrix_to_rotvec(np.zeros((0, 3, 3))).shape == (0, 3)
+    assert rot.angle_between(empty, empty).shape == (0,)
+
+
 @pytest.mark.parametrize(
     ("call", "error", "message"),
     [
