@@ -48,5 +48,7 @@ clean:
 proofs: $(STAMP)
 	$(BIN)/python -m rotations.proofs
 
+# Against scipy and the other libraries of benchmarks/requirements.txt, in one interleaved run.
 bench: $(STAMP)
+	$(BIN)/python -m pip install --quiet -r benchmarks/requirements.txt
 	$(BIN)/python benchmarks/run.py

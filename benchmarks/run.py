@@ -31,10 +31,11 @@ import platform
 import time
 import tracemalloc
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from datetime import date
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
@@ -233,8 +234,8 @@ def operations() -> list[Operation]:
             pytransform3d=Case("pytransform3d", lambda d: d["q"],
                                lambda q: (pr.matrix_from_quaternion(q) if q.ndim == 1
                                           else pb.matrices_from_quaternions(q))),
-            transforms3d=Case("transforms3d", lambda d: d["q"], lambda q: t3.quaternions.quat2mat(q),
-                              batch=False),
+            transforms3d=Case("transforms3d", lambda d: d["q"],
+                              lambda q: t3.quaternions.quat2mat(q), batch=False),
             pyquaternion=Case("pyquaternion", lambda d: _pyq(d["q"]), lambda q: q.rotation_matrix,
                               batch=False),
         ),
@@ -256,8 +257,8 @@ def operations() -> list[Operation]:
             pytransform3d=Case("pytransform3d", lambda d: d["M"],
                                lambda M: (pr.quaternion_from_matrix(M) if M.ndim == 2
                                           else pb.quaternions_from_matrices(M))),
-            transforms3d=Case("transforms3d", lambda d: d["M"], lambda M: t3.quaternions.mat2quat(M),
-                              batch=False),
+            transforms3d=Case("transforms3d", lambda d: d["M"],
+                              lambda M: t3.quaternions.mat2quat(M), batch=False),
             pyquaternion=Case("pyquaternion", lambda d: d["M"], lambda M: PyQ(matrix=M),
                               lambda r: r.elements, batch=False),
         ),
@@ -350,7 +351,8 @@ def operations() -> list[Operation]:
                        lambda x: x[0](x[1]), lambda r: r.as_quat(scalar_first=True)),
             numpy_quaternion=Case("numpy-quaternion",
                                   lambda d: (_npq(d["key0"]), _npq(d["key1"]), d["t"]),
-                                  lambda x: np.slerp_vectorized(*x), lambda r: npq.as_float_array(r)),
+                                  lambda x: np.slerp_vectorized(*x),
+                                  lambda r: npq.as_float_array(r)),
             quaternionic=Case("quaternionic",
                               lambda d: (qtn.array(d["key0"]), qtn.array(d["key1"]),
                                          np.asarray(d["t"])),
@@ -366,36 +368,38 @@ def operations() -> list[Operation]:
         ),
     )  # fmt: skip
 
-    # Operations of Part III, against scipy only (the nearest scipy operation).
-    def scipy_only(name, compare, floats, ours, ours_common, prepare_s, theirs, their_common):
-        op(name, compare, floats, _ours(lambda d: d, ours, ours_common),
-           Case("scipy", prepare_s, theirs, their_common), main=False)  # fmt: skip
-
+    # Operations of Part III, against scipy only (the nearest scipy operation): name, what
+    # to compare, floats moved per item, rotations' call and its result as an array, scipy's
+    # inputs, call and result as an array.
     sq = lambda r: r.as_quat(scalar_first=True)  # noqa: E731
-    scipy_only("rotvec → quaternion", "quat", 7, lambda d: Quaternion.from_rotvec(d["rotvec"]),
-               _quat_of, lambda d: d["rotvec"], Rotation.from_rotvec, sq)
-    scipy_only("quaternion → rotvec", "array", 7, lambda d: d["Q"].to_rotvec(), qa,
-               _scipy_q, lambda r: r.as_rotvec(), qa)
-    scipy_only("rotvec → matrix", "array", 12, lambda d: rot.rotvec_to_matrix(d["rotvec"]), qa,
-               lambda d: d["rotvec"], lambda v: Rotation.from_rotvec(v).as_matrix(), qa)
-    scipy_only("matrix → rotvec", "array", 12, lambda d: rot.matrix_to_rotvec(d["M"]), qa,
-               lambda d: d["M"], lambda M: Rotation.from_matrix(M).as_rotvec(), qa)
-    # scipy has no quaternion exp and log: the nearest operations are the rotation vectors
-    scipy_only("exp (scipy: from_rotvec)", "quat", 7, lambda d: d["pure_q"].exp(), _quat_of,
-               lambda d: 2 * d["pure"], Rotation.from_rotvec, sq)
-    scipy_only("log (scipy: as_rotvec)", None, 7, lambda d: d["Q"].log(), _quat_of,
-               _scipy_q, lambda r: r.as_rotvec(), qa)
-    # q ** t takes the angle of q in [0, 2π], scipy's power the rotation's in [0, π]
-    scipy_only("power q ** 0.3", None, 8, lambda d: d["Q"] ** 0.3, _quat_of,
-               _scipy_q, lambda r: r**0.3, sq)
-    scipy_only("mean", "quat", 4, lambda d: rot.mean(d["Q"]), _quat_of,
-               _scipy_q, lambda r: r.mean(), sq)
-    scipy_only("align_vectors", "quat", 6, lambda d: rot.align_vectors(d["a2"], d["b2"]),
-               lambda x: x[0].to_array(), lambda d: (d["a2"], d["b2"]),
-               lambda x: Rotation.align_vectors(*x), lambda x: x[0].as_quat(scalar_first=True))
-    scipy_only("random", None, 4,
-               lambda d: Quaternion.random(None if d["n"] == 1 else d["n"], rng=0), _quat_of,
-               lambda d: d["n"], lambda n: Rotation.random(None if n == 1 else n, rng=0), sq)
+    part3 = [
+        ("rotvec → quaternion", "quat", 7, lambda d: Quaternion.from_rotvec(d["rotvec"]),
+         _quat_of, lambda d: d["rotvec"], Rotation.from_rotvec, sq),
+        ("quaternion → rotvec", "array", 7, lambda d: d["Q"].to_rotvec(), qa,
+         _scipy_q, lambda r: r.as_rotvec(), qa),
+        ("rotvec → matrix", "array", 12, lambda d: rot.rotvec_to_matrix(d["rotvec"]), qa,
+         lambda d: d["rotvec"], lambda v: Rotation.from_rotvec(v).as_matrix(), qa),
+        ("matrix → rotvec", "array", 12, lambda d: rot.matrix_to_rotvec(d["M"]), qa,
+         lambda d: d["M"], lambda M: Rotation.from_matrix(M).as_rotvec(), qa),
+        # scipy has no quaternion exp and log: the nearest operations are the rotation vectors
+        ("exp (scipy: from_rotvec)", "quat", 7, lambda d: d["pure_q"].exp(), _quat_of,
+         lambda d: 2 * d["pure"], Rotation.from_rotvec, sq),
+        ("log (scipy: as_rotvec)", None, 7, lambda d: d["Q"].log(), _quat_of,
+         _scipy_q, lambda r: r.as_rotvec(), qa),
+        # q ** t takes the angle of q in [0, 2π], scipy's power the rotation's in [0, π]
+        ("power q ** 0.3", None, 8, lambda d: d["Q"] ** 0.3, _quat_of,
+         _scipy_q, lambda r: r**0.3, sq),
+        ("mean", "quat", 4, lambda d: rot.mean(d["Q"]), _quat_of,
+         _scipy_q, lambda r: r.mean(), sq),
+        ("align_vectors", "quat", 6, lambda d: rot.align_vectors(d["a2"], d["b2"]),
+         lambda x: x[0].to_array(), lambda d: (d["a2"], d["b2"]),
+         lambda x: Rotation.align_vectors(*x), lambda x: x[0].as_quat(scalar_first=True)),
+        ("random", None, 4, lambda d: Quaternion.random(None if d["n"] == 1 else d["n"], rng=0),
+         _quat_of, lambda d: d["n"], lambda n: Rotation.random(None if n == 1 else n, rng=0), sq),
+    ]  # fmt: skip
+    for name, compare, floats, ours, ours_common, prepare, theirs, their_common in part3:
+        op(name, compare, floats, _ours(lambda d: d, ours, ours_common),
+           Case("scipy", prepare, theirs, their_common), main=False)  # fmt: skip
     return ops
 
 
@@ -571,8 +575,21 @@ def rows_of(ops, results, sizes) -> list[dict]:
     return rows
 
 
-SHORT = {"numpy-quaternion": "npq", "quaternionic": "qtnc", "pytransform3d": "pt3d",
-         "transforms3d": "t3d", "pyquaternion": "pyq", "scipy": "scipy", "rowan": "rowan"}  # fmt: skip
+SHORT = {
+    "numpy-quaternion": "npq",
+    "quaternionic": "qtnc",
+    "pytransform3d": "pt3d",
+    "transforms3d": "t3d",
+    "pyquaternion": "pyq",
+}
+
+
+def _peak(mem, out) -> str:
+    if not mem:
+        return "–"
+    if out < 1 << 16:  # a reduction (mean, align_vectors): the peak alone
+        return f"{mem / 2**20:.0f} MB (output {out} B)"
+    return f"{mem / out:.2f}"
 
 
 def summary(ops, rows, meta) -> str:
@@ -593,7 +610,8 @@ def summary(ops, rows, meta) -> str:
         "",
         "Time of rotations / time of the fastest peer that does the operation (below 1: "
         "rotations is faster); the peer is named after the ratio. "
-        + ", ".join(f"{v} = {k}" for k, v in SHORT.items() if k != v) + ".",
+        + ", ".join(f"{v} = {k}" for k, v in SHORT.items())
+        + ".",
         "",
         head + " |",
         "|---|" + "---|" * len(sizes),
@@ -632,7 +650,8 @@ def summary(ops, rows, meta) -> str:
         lines.append(
             f"| {o.name} | {r['ours_s'] * 1e6:.2f} | {r.get('fastest_plain_peer', '–')} | "
             f"{r.get('ratio_fastest_plain', float('nan')):.2f} | "
-            + (f"{min(comp) * 1e6:.2f}" if comp else "–") + " |"
+            + (f"{min(comp) * 1e6:.2f}" if comp else "–")
+            + " |"
         )
     lines += [
         "",
@@ -664,8 +683,7 @@ def summary(ops, rows, meta) -> str:
         mem = r.get("ours_peak_bytes")
         lines.append(
             f"| {o.name} | {r['floor_s'] * 1e3:.2f} | {r['floor_multiple']:.1f} | "
-            f"{r['floor_multiple_1thread']:.1f} | "
-            + (f"{mem / r['output_bytes']:.2f}" if mem else "–") + " |"
+            f"{r['floor_multiple_1thread']:.1f} | " + _peak(mem, r["output_bytes"]) + " |"
         )
     other = [o for o in ops if o not in main_ops]
     if other:
@@ -697,7 +715,16 @@ def main() -> None:
     parser.add_argument("--only", default="", help="comma-separated operations")
     parser.add_argument("--quick", action="store_true", help="3 rounds, shorter timings")
     parser.add_argument("--out", default=str(HERE / "results.json"))
+    parser.add_argument("--render", action="store_true", help="only rewrite the .md from --out")
     args = parser.parse_args()
+    if args.render:
+        saved = json.loads(Path(args.out).read_text())
+        rows = saved["rows"]
+        names = {r["operation"] for r in rows}
+        ops = [o for o in operations() if o.name in names]
+        text = summary(ops, rows, saved["meta"])
+        Path(args.out).with_suffix(".md").write_text("# Benchmarks\n\n" + text + "\n")
+        return
     if args.quick:
         args.rounds, args.target = 3, 0.002
     sizes = [int(s) for s in args.sizes.split(",")]
