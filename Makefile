@@ -48,6 +48,11 @@ clean:
 proofs: $(STAMP)
 	$(BIN)/python -m rotations.proofs
 
+# sign flips planted in every kernel, one at a time: the catalogue alone must catch 95 %
+.PHONY: mutants
+mutants: $(STAMP)
+	$(BIN)/python -m pytest tests/test_mutants.py -q -s -p no:cacheprovider
+
 # Against scipy and the other libraries of benchmarks/requirements.txt, in one interleaved run.
 bench: $(STAMP)
 	$(BIN)/python -m pip install --quiet -r benchmarks/requirements.txt
