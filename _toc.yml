@@ -29,6 +29,9 @@ parts:
     chapters:
       - file: book/euler-angles
       - file: book/interpolation
+      - file: book/exponential-map
+      - file: book/angular-velocity
+      - file: book/many-rotations
       - file: book/other-software
       - file: book/reflections-drift
       - file: book/errata
