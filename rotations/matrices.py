@@ -4,7 +4,7 @@ Matrices act on column vectors (``v' = R @ v``), rotations are active and angles
 radians. Every function here accepts a scalar or an array of angles (returning a batch
 ``(..., 3, 3)``) or a sympy expression (returning a ``sympy.Matrix``).
 
-:data:`ATOL` is the one default tolerance of every check that a matrix is a rotation
+``ATOL`` is the one default tolerance of every check that a matrix is a rotation
 (:func:`is_rotation_matrix`, :meth:`Quaternion.from_matrix`, :func:`matrix_to_euler`, ...):
 1e-6 on every entry of :math:`R^\mathsf{T} R - I` and on :math:`\det R - 1`, loose enough
 for matrices stored in single precision (about 1e-7) and tight enough to refuse a matrix
@@ -253,7 +253,7 @@ def is_rotation_matrix(R: ArrayLike, atol: float = ATOL):
     R : array_like, shape (..., 3, 3)
     atol : float
         Absolute tolerance on every entry of :math:`R^\mathsf{T}R - I` and on the determinant
-        (default :data:`ATOL`, the same as every other function's).
+        (default ``ATOL``, the same as every other function's).
 
     Returns
     -------

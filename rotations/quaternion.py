@@ -28,6 +28,7 @@ from ._backend import (
     blocked,
     evaluate,
     flat,
+    flat_or_scalar,
     is_symbolic,
     sympy,
     trailing_shape,
@@ -46,6 +47,13 @@ def _hamilton(xp, a1, b1, c1, d1, a2, b2, c2, d2) -> tuple:
     )
 
 
+def _overflowed(what: str):
+    raise ValueError(
+        f"{what} overflows the floating-point range (its components exceed about "
+        "1.8e308); normalise the quaternions first"
+    )
+
+
 def _finite(q: Quaternion, what: str) -> Quaternion:
     """Refuse a numeric result that overflowed, instead of carrying inf into the next call."""
     if not q.symbolic:
@@ -53,10 +61,7 @@ def _finite(q: Quaternion, what: str) -> Quaternion:
         ok = (all(map(math.isfinite, comps)) if type(q.a) is float
               else all(np.isfinite(x).all() for x in comps))  # fmt: skip
         if not ok:
-            raise ValueError(
-                f"{what} overflows the floating-point range (its components exceed about "
-                "1.8e308); normalise the quaternions first"
-            )
+            _overflowed(what)
     return q
 
 
@@ -218,11 +223,31 @@ class Quaternion:
 
     def __mul__(self, other: Any) -> Quaternion:
         """The Hamilton product ``q * p``, or scalar multiplication ``q * s``."""
-        if isinstance(other, Quaternion):
-            with np.errstate(over="ignore", invalid="ignore"):  # refused below, with a reason
-                prod = _hamilton(None, *self.components(), *other.components())
-            return _finite(Quaternion._new(*prod, self.symbolic or other.symbolic), "q * p")
-        return self._scaled(other)
+        if not isinstance(other, Quaternion):
+            return self._scaled(other)
+        comps = (*self.components(), *other.components())
+        if self.symbolic or other.symbolic:
+            return Quaternion._new(*_hamilton(SP, *comps), True)
+        if type(self.a) is float and type(other.a) is float or self.shape == other.shape == ():
+            prod = _hamilton(PY, *map(float, comps))
+            if not all(map(math.isfinite, prod)):
+                _overflowed("q * p")
+            return Quaternion._new(*prod, False)
+        # blockwise, one pass over the batch; an overflow (to inf, or inf - inf) is refused
+        shape = np.broadcast_shapes(self.shape, other.shape)
+        overflowed = []
+
+        def kernel(*x):
+            prod = _hamilton(NP, *x)
+            if not all(np.isfinite(v).all() for v in prod):
+                overflowed.append(True)
+            return prod
+
+        ins = [flat_or_scalar(c, shape) for c in comps]
+        out = blocked(kernel, ins, 4, True, shape, invalid=True)
+        if overflowed:
+            _overflowed("q * p")
+        return Quaternion._new(out[0], out[1], out[2], out[3], False)
 
     def __rmul__(self, other: Any) -> Quaternion:
         return self._scaled(other)
@@ -891,7 +916,7 @@ def _matrix_entries(xp, a, b, c, d) -> tuple:
 
 
 def _rotated(xp, a, b, c, d, x0, x1, x2) -> tuple:
-    """q v q* / |q|² as v + a t + u × t with t = 2 u × v / |q|²: 21 multiplications."""
+    """q v q* / |q|² as v + a t + u × t with t = 2 u × v / |q|²: 22 multiplications, 1 division."""
     f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
     _nonzero(n2, "rotation")
     s = 2 / n2

@@ -47,7 +47,7 @@ def _():
 @identity(
     "euler-jacobian-det",
     "euler",
-    r"\det J = \pm\cos\beta \text{ (Tait--Bryan)}, \ \pm\sin\beta \text{ (proper Euler)}: "
+    r"\det J = \pm\cos\beta \text{ (Tait–Bryan)}, \ \pm\sin\beta \text{ (proper Euler)}: "
     r"J \text{ loses rank exactly at gimbal lock (12 extrinsic sequences; intrinsic ones are "
     r"their reversals, which permute the columns of } J)",
     "trig",
@@ -226,7 +226,7 @@ for _seq in ALL_SEQUENCES:
     identity(
         f"euler-round-trip-{_seq}",
         "euler",
-        rf"\texttt{{euler\_to\_matrix}}(\texttt{{matrix\_to\_euler}}(R(q), \texttt{{'{_seq}'}}))"
+        rf"\texttt{{euler_to_matrix}}(\texttt{{matrix_to_euler}}(R(q), \texttt{{'{_seq}'}}))"
         r" = R(q),\ |q| = 1 \text{, away from the lock}",
         "trig",
         covers=("matrix_to_euler", "euler_to_matrix"),
@@ -237,7 +237,7 @@ for _seq in ALL_SEQUENCES:
             "euler",
             rf"\text{{at the {_where} lock of }} \texttt{{'{_seq}'}}"
             r"\text{, with the third angle } 0: "
-            r"\texttt{euler\_to\_matrix}(\texttt{matrix\_to\_euler}(R(q))) = R(q)",
+            r"\texttt{euler_to_matrix}(\texttt{matrix_to_euler}(R(q))) = R(q)",
             "trig",
             covers=("matrix_to_euler",),
         )(lambda s=_seq, k=_lock: _euler_round_trip(s, k))

@@ -110,7 +110,7 @@ def _():
 @identity(
     "1.1-general-product",
     S,
-    r"R = R_z(\theta_z) R_y(\theta_y) R_x(\theta_x) = \texttt{euler\_to\_matrix}"
+    r"R = R_z(\theta_z) R_y(\theta_y) R_x(\theta_x) = \texttt{euler_to_matrix}"
     r"((\theta_x, \theta_y, \theta_z), \texttt{'xyz'})",
     "expand",
     covers=("euler_to_matrix",),
@@ -122,7 +122,7 @@ def _():
 @identity(
     "1.1-general-columns",
     S,
-    r"r_i \cdot r_j = \delta_{ij} \text{ (properties 1--6) for } R = R_z R_y R_x",
+    r"r_i \cdot r_j = \delta_{ij} \text{ (properties 1–6) for } R = R_z R_y R_x",
     "trig",
 )
 def _():
@@ -150,7 +150,7 @@ def _():
 @identity(
     "1.1-euler-zyz-product",
     S,
-    r"\texttt{euler\_to\_matrix}((\varphi, \vartheta, \psi), \texttt{'zyz'}) = "
+    r"\texttt{euler_to_matrix}((\varphi, \vartheta, \psi), \texttt{'zyz'}) = "
     r"R_z(\psi) R_y(\vartheta) R_z(\varphi)",
     "expand",
     covers=("euler_to_matrix",),
@@ -162,7 +162,7 @@ def _():
 @identity(
     "1.1-euler-zyz-properties",
     S,
-    r"R_z(\psi) R_y(\vartheta) R_z(\varphi) \text{ satisfies properties 1--7, rows and columns}",
+    r"R_z(\psi) R_y(\vartheta) R_z(\varphi) \text{ satisfies properties 1–7, rows and columns}",
     "trig",
 )
 def _():
@@ -173,7 +173,7 @@ def _():
     "1.1-twelve-sequences",
     S,
     r"\text{there are } 3 \cdot 2 \cdot 2 = 12 \text{ axis sequences: "
-    r"6 Tait--Bryan, 6 proper Euler}",
+    r"6 Tait–Bryan, 6 proper Euler}",
     "exact",
 )
 def _():
@@ -208,7 +208,7 @@ def _():
 @identity(
     "1.1-reflection",
     S,
-    r"\operatorname{diag}(1, 1, -1) \text{ satisfies 1--6 but } \det = -1",
+    r"\operatorname{diag}(1, 1, -1) \text{ satisfies 1–6 but } \det = -1",
     "exact",
 )
 def _():
@@ -216,7 +216,7 @@ def _():
     return [sp.eye(3) == F.T * F, sp.eye(3) == F * F.T, F.det() == -1]
 
 
-@identity("1.1-columns-are-images", S, r"R e_i = r_i \ (i = 1, 2, 3)", "expand")
+@identity("1.1-columns-are-images", S, r"R\, e_i = r_i \ (i = 1, 2, 3)", "expand")
 def _():
     R = general()
     return [R * E[i] - R[:, i] for i in range(3)]
@@ -258,7 +258,7 @@ HALVES = sp.symbols("A B G")
 @identity(
     "1.1-euler-as-quaternions",
     S,
-    r"\texttt{euler\_to\_matrix} = R\bigl(q_i(\alpha)\, q_j(\beta)\, q_t(\gamma)\bigr) "
+    r"\texttt{euler_to_matrix} = R\bigl(q_i(\alpha)\, q_j(\beta)\, q_t(\gamma)\bigr) "
     r"\text{ (12 extrinsic sequences; the intrinsic ones are their reversals)}",
     "trig",
 )
@@ -290,9 +290,9 @@ def half_angle_claims(seq: str, extrinsic: bool, halves):
 @identity(
     "1.1-euler-half-angles",
     S,
-    r"\text{the parts read by } \texttt{matrix\_to\_euler} \text{ are } "
+    r"\text{the parts read by } \texttt{matrix_to_euler} \text{ are } "
     r"(\cos\tfrac\beta2 \cos S, \cos\tfrac\beta2 \sin S, \sin\tfrac\beta2 \cos D, "
-    r"\sin\tfrac\beta2 \sin D) \text{ (and the Tait--Bryan analogue), all 24}",
+    r"\sin\tfrac\beta2 \sin D) \text{ (and the Tait–Bryan analogue), all 24}",
     "trig",
     covers=("matrix_to_euler",),
 )
@@ -325,7 +325,7 @@ def rotation_relations(R: sp.Matrix = M) -> list:
 @identity(
     "1.1-cross-form-det",
     S,
-    r"\text{properties 1--6 and } r_1 \times r_2 = r_3 \Rightarrow \det R = 1",
+    r"\text{properties 1–6 and } r_1 \times r_2 = r_3 \Rightarrow \det R = 1",
     "groebner",
     covers=("is_rotation_matrix",),
 )
@@ -348,7 +348,7 @@ def _():
 @identity(
     "1.1-defects",
     S,
-    r"\text{the measure of } \texttt{is\_rotation\_matrix}\text{: } R^\mathsf{T}R - I"
+    r"\text{the measure of } \texttt{is_rotation_matrix}\text{: } R^\mathsf{T}R - I"
     r" \text{ and } \det R \text{ as the library computes them, on every } M",
     "expand",
     covers=("is_rotation_matrix", "Quaternion.from_matrix"),
@@ -378,7 +378,7 @@ for _k, _x in enumerate("abcd"):
         f"1.1-seven-properties-converse-{_x}",
         S,
         r"R^\mathsf{T} R = I,\ r_1 \times r_2 = r_3,\ " + _DIAGONAL[_k] + r" \neq 0"
-        r" \Rightarrow R = R(q) \text{ for the unit } q \text{ of } \texttt{from\_matrix}"
+        r" \Rightarrow R = R(q) \text{ for the unit } q \text{ of } \texttt{from_matrix}"
         rf"\text{{ (branch {_x})}}",
         "trig",
         covers=("Quaternion.from_matrix",),
@@ -388,7 +388,7 @@ for _k, _x in enumerate("abcd"):
 @identity(
     "1.1-euler-products",
     S,
-    r"\texttt{euler\_to\_matrix}((\theta_0, \theta_1, \theta_2), s) = R_k(\theta_2) R_j(\theta_1)"
+    r"\texttt{euler_to_matrix}((\theta_0, \theta_1, \theta_2), s) = R_k(\theta_2) R_j(\theta_1)"
     r" R_i(\theta_0) \text{ for } s = \texttt{'ijk'}\text{, } R_i(\theta_0) R_j(\theta_1)"
     r" R_k(\theta_2) \text{ for } s = \texttt{'IJK'} \text{ (all 24)}",
     "expand",

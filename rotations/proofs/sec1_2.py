@@ -47,7 +47,7 @@ def _():
 @identity(
     "1.2-rodrigues-formula",
     S,
-    r"\texttt{axis\_angle\_to\_matrix}(n, \theta) = I + \sin\theta\,[n]_\times "
+    r"\texttt{axis_angle_to_matrix}(n, \theta) = I + \sin\theta\,[n]_\times "
     r"+ (1 - \cos\theta)[n]_\times^2",
     "trig",
     subs=HALF,

@@ -211,7 +211,7 @@ for _k, _x in enumerate("abcd"):
         f"2.3-from-matrix-branch-{_x}",
         S,
         rf"R = R(q),\ |q| = 1,\ 4{_x}^2 \text{{ the largest diagonal entry of }} 4qq^\mathsf{{T}}"
-        rf" \Rightarrow \texttt{{from\_matrix}}(R) = \pm q \ (\text{{the sign of }} {_x})",
+        rf" \Rightarrow \texttt{{from_matrix}}(R) = \pm q \ (\text{{the sign of }} {_x})",
         "trig",
         covers=("Quaternion.from_matrix", "matrix_to_axis_angle", "matrix_to_euler"),
     )(lambda k=_k: _from_matrix_branch(k))
@@ -256,7 +256,7 @@ def _():
 @identity(
     "2.3-axis-angle-round-trip",
     S,
-    r"q \ne 0,\ \vec q \ne 0:\ (n, \theta) = \texttt{q.to\_axis\_angle()} \Rightarrow"
+    r"q \ne 0,\ \vec q \ne 0:\ (n, \theta) = \texttt{q.to_axis_angle()} \Rightarrow"
     r" q(n, \theta) = q / |q|,\ \theta = 2\operatorname{atan2}(|\vec q|, a)",
     "trig",
     covers=("Quaternion.to_axis_angle", "Quaternion.from_axis_angle"),
@@ -274,7 +274,7 @@ def _():
 @identity(
     "2.3-axis-angle-identity-branch",
     S,
-    r"\vec q = 0:\ \texttt{to\_axis\_angle} \text{ gives } (e_x, 0) \text{ for } a > 0,"
+    r"\vec q = 0:\ \texttt{to_axis_angle} \text{ gives } (e_x, 0) \text{ for } a > 0,"
     r"\ (e_x, 2\pi) \text{ for } a < 0 \text{, and } q(e_x, \theta) = q / |q|",
     "trig",
     covers=("Quaternion.to_axis_angle",),
@@ -294,9 +294,9 @@ def _():
 @identity(
     "1.2-matrix-to-axis-angle-round-trip",
     "1.2",
-    r"\vec q \neq 0:\ \texttt{axis\_angle\_to\_matrix}(\texttt{q.to\_axis\_angle()})"
-    r" = \texttt{q.to\_matrix()}\text{; with the four branches of } \texttt{from\_matrix}"
-    r"\text{, } \texttt{matrix\_to\_axis\_angle} \text{ inverts Rodrigues}",
+    r"\vec q \neq 0:\ \texttt{axis_angle_to_matrix}(\texttt{q.to_axis_angle()})"
+    r" = \texttt{q.to_matrix()}\text{; with the four branches of } \texttt{from_matrix}"
+    r"\text{, } \texttt{matrix_to_axis_angle} \text{ inverts Rodrigues}",
     "trig",
     covers=(
         "matrix_to_axis_angle",
