@@ -22,6 +22,8 @@ from rotations import Quaternion, plot  # noqa: E402
         ("operation_counts_figure", ((16, 12), (27, 18)), 1),
         ("interpolation_figure", (Quaternion.identity(), Quaternion(0, 1, 1, 0)), 2),
         ("drift_figure", (np.arange(1, 4), {"a": np.array([1e-16, 1e-15, 1e-14])}), 1),
+        ("half_turns_figure", (), 2),
+        ("frame_figure", (rot.rot_x(0.3),), 1),
     ],
 )
 def test_figures_draw(name, args, n_axes):
@@ -56,3 +58,15 @@ def test_explorers_build_and_redraw(make):
     for s in sliders:  # every setting redraws, the degenerate zero ones included
         s.value = 0.0
     controls.update()
+
+
+def test_without_matplotlib_the_error_names_the_extra():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; sys.modules['matplotlib'] = None\n"
+        "try:\n    import rotations.plot\nexcept ImportError as e:\n    print(e)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert "plot" in out.stdout and "pip install" in out.stdout, out.stdout + out.stderr
