@@ -31,6 +31,8 @@ html:
   use_repository_button: false
   use_issues_button: false
   home_page_in_navbar: true
+  # the icon of every page (without one, a browser asks for /favicon.ico: book/_extra has it)
+  favicon: book/_static/favicon.svg
   extra_footer: >-
     <p>The code of <code>rotations</code> is under the
     <a href="https://opensource.org/license/bsd-3-clause">BSD-3-Clause licence</a>;
@@ -76,6 +78,8 @@ sphinx:
     html_static_path: [book/_static]
     html_css_files: [rotations.css]
     html_js_files: [rotations.js]
+    # copied to the top of the site: /favicon.ico, which browsers ask for on the redirect page
+    html_extra_path: [book/_extra]
     # "2.2 Properties of quaternions", as the notes number their sections
     html_secnumber_suffix: " "
     # \text{...} in formulas as TeX writes it: "--" an en dash, "\_" an underscore (MathJax's
