@@ -61,6 +61,9 @@ def _davenport(xp, b11, b12, b13, b21, b22, b23, b31, b32, b33) -> tuple:
 
 # --- helpers -------------------------------------------------------------------------------
 
+# the 4×4 symmetric matrix from its ten entries on and above the diagonal (row by row)
+_SYMMETRIC = np.array([[0, 1, 2, 3], [1, 4, 5, 6], [2, 5, 7, 8], [3, 6, 8, 9]])
+
 # eigenvalues within this fraction of the largest |eigenvalue| of the top one count as equal
 _DEGENERATE = 1e-10
 
@@ -221,10 +224,7 @@ def mean(q: Quaternion, weights: ArrayLike | None = None) -> Quaternion:
     for start in range(0, len(w), BLOCK):
         block = slice(start, start + BLOCK)
         upper += np.stack(_outer(XNP, *(x[block] for x in comps))) @ w[block]
-    M = np.zeros((4, 4))
-    M[np.triu_indices(4)] = upper
-    M = M + np.triu(M, 1).T
-    top, _ = _top_eigenvector(M)
+    top, _ = _top_eigenvector(upper[_SYMMETRIC])
     return _unit_quaternion(top)
 
 
