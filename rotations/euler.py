@@ -1,4 +1,4 @@
-"""Euler angles: three turns about principal axes, in any of the 12 axis sequences.
+r"""Euler angles: three turns about principal axes, in any of the 12 axis sequences.
 
 A sequence is three letters, as in scipy: lowercase ``'xyz'`` turns about the **fixed**
 (extrinsic) axes, uppercase ``'XYZ'`` about the **moving** (intrinsic) axes, and
@@ -6,8 +6,8 @@ A sequence is three letters, as in scipy: lowercase ``'xyz'`` turns about the **
 
 .. math::
 
-    \\texttt{'xyz'}(\\alpha, \\beta, \\gamma) = R_z(\\gamma) R_y(\\beta) R_x(\\alpha), \\qquad
-    \\texttt{'XYZ'}(\\alpha, \\beta, \\gamma) = R_x(\\alpha) R_y(\\beta) R_z(\\gamma).
+    \texttt{'xyz'}(\alpha, \beta, \gamma) = R_z(\gamma) R_y(\beta) R_x(\alpha), \qquad
+    \texttt{'XYZ'}(\alpha, \beta, \gamma) = R_x(\alpha) R_y(\beta) R_z(\gamma).
 
 The twelve axis sequences are the six Tait–Bryan ones with three distinct axes
 (``xyz xzy yxz yzx zxy zyx``) and the six proper Euler ones whose first and last axes
@@ -140,9 +140,9 @@ def _product(A, B) -> tuple:
 def _euler_matrix(xp, order, t0, t1, t2) -> tuple:
     """Entries of R_i(t0) R_j(t1) R_k(t2) for the axes ``order = (i, j, k)``."""
     i, j, k = order
-    first = _principal(xp, i, xp.cos(t0), xp.sin(t0))
-    second = _principal(xp, j, xp.cos(t1), xp.sin(t1))
-    third = _principal(xp, k, xp.cos(t2), xp.sin(t2))
+    first = _principal(xp, i, *xp.cos_sin(t0))
+    second = _principal(xp, j, *xp.cos_sin(t1))
+    third = _principal(xp, k, *xp.cos_sin(t2))
     return _product(_product(first, second), third)
 
 

@@ -1,4 +1,4 @@
-"""Quaternions ``a + bI + cJ + dK``, scalar first, with the Hamilton product.
+r"""Quaternions ``a + bI + cJ + dK``, scalar first, with the Hamilton product.
 
 A :class:`Quaternion` holds four components that may be Python numbers, numpy arrays (a
 batch; they broadcast against each other) or sympy expressions. Every formula is one
@@ -6,7 +6,7 @@ kernel (a function of a namespace ``xp`` and of components) that runs unchanged 
 floats, on blocks of arrays and on sympy symbols: the proofs in :mod:`rotations.proofs` run
 the very kernels that compute the numbers.
 
-The unit quaternion :math:`q` stands for the active rotation :math:`v \\mapsto q v q^*` of
+The unit quaternion :math:`q` stands for the active rotation :math:`v \mapsto q v q^*` of
 column vectors, and :math:`q` and :math:`-q` stand for the same rotation.
 """
 
@@ -239,7 +239,11 @@ class Quaternion:
 
         def kernel(*x):
             prod = _hamilton(NP, *x)
-            if not all(np.isfinite(v).all() for v in prod):
+            # a finite sum of sums is a quick proof that no component is inf or NaN (huge
+            # finite components may overflow the sum: then each is looked at)
+            if not math.isfinite(sum(v.sum() for v in prod)) and not all(
+                np.isfinite(v).all() for v in prod
+            ):
                 overflowed.append(True)
             return prod
 
@@ -950,9 +954,9 @@ def _from_axis_angle(xp, w1, w2, w3, theta) -> tuple:
     f, w1, w2, w3, n2 = _scaled(xp, w1, w2, w3)
     if xp.any(n2 == 0):
         raise ValueError("axis has zero length; expected a nonzero 3-vector")
-    half = theta / 2
-    s = xp.sin(half) / xp.sqrt(n2)
-    return xp.cos(half), s * w1, s * w2, s * w3
+    cos, sin = xp.cos_sin(theta / 2)
+    s = sin / xp.sqrt(n2)
+    return cos, s * w1, s * w2, s * w3
 
 
 def _shepperd(xp, r11, r12, r13, r21, r22, r23, r31, r32, r33, k=None) -> tuple:
@@ -979,12 +983,8 @@ def _canonical(xp, a, b, c, d, flip=None) -> tuple:
     """The sign of q with a ≥ 0, ties broken on b, then c, then d (branch ``flip``: −q)."""
     if flip is None:
         flip = (a < 0) | (a == 0) & ((b < 0) | (b == 0) & ((c < 0) | (c == 0) & (d < 0)))
-    return (
-        xp.where(flip, -a, a),
-        xp.where(flip, -b, b),
-        xp.where(flip, -c, c),
-        xp.where(flip, -d, d),
-    )
+    sign = xp.where(flip, -1, 1)
+    return sign * a, sign * b, sign * c, sign * d
 
 
 def _slerp_angle(xp, a0, b0, c0, d0, a1, b1, c1, d1) -> tuple:

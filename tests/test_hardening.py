@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import sympy as sp
 from conftest import ROOT, random_unit_quaternions, same_up_to_sign
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
@@ -26,8 +26,16 @@ def scaled(x, k):
     return Quaternion(*(np.array(x) * 10.0**k))
 
 
+def representable(x, k) -> bool:
+    """Whether every nonzero component stays a normal float when scaled by 10^k (a component
+    that underflows is another quaternion, not the same one scaled)."""
+    y = np.abs(np.array(x) * 10.0**k)
+    return bool(np.all((y == 0) == (np.array(x) == 0)) and np.all(y[y > 0] >= 1e-300))
+
+
 @given(unit, exponents)
 def test_any_magnitude_gives_the_same_rotation(x, k):
+    assume(representable(x, k))
     q, big = Quaternion(*x), scaled(x, k)
     assert np.allclose(big.to_matrix(), q.to_matrix(), atol=1e-14)
     assert np.allclose(big.rotate([1.0, -2.0, 0.5]), q.rotate([1.0, -2.0, 0.5]), atol=1e-13)
