@@ -78,3 +78,238 @@ def test_exact_booleans():
 def test_decide_built_unknown_method():
     with pytest.raises(Refused, match="unknown method"):
         decide_built("numeric", x)
+
+
+# --- the prover for readers --------------------------------------------------------------
+
+q = rot.Quaternion(*sp.symbols("a1 b1 c1 d1"))
+p = rot.Quaternion(*sp.symbols("a2 b2 c2 d2"))
+UNIT_Q = sp.Eq(q.norm_squared(), 1)
+
+
+@pytest.mark.parametrize(
+    ("lhs", "rhs", "assuming", "method"),
+    [
+        ((q * p).conj(), p.conj() * q.conj(), (), "expand"),
+        (
+            q.left_matrix() * sp.Matrix(p.components()),
+            sp.Matrix((q * p).components()),
+            (),
+            "expand",
+        ),
+        ([x * (x + y), [y**2]], [x**2 + x * y, [y * y]], (), "expand"),
+        (q.inverse() * q, rot.Quaternion(sp.Integer(1), 0, 0, 0), (), "cancel"),
+        (q.inverse(), q.conj(), [UNIT_Q], "groebner"),
+        ((q.to_matrix().T * q.to_matrix())[0, 0], 1, (), "cancel"),
+        (rot.rot_z(x) * rot.rot_z(y), rot.rot_z(x + y), (), "trig"),
+        (sp.sqrt(x) ** 2 + sp.sin(y) ** 2, x + 1 - sp.cos(y) ** 2, (), "trig"),
+        (sp.tan(x) * sp.cos(x), sp.sin(x), (), "trig"),
+        ([True, sp.Integer(2) == 2], 0, (), "exact"),
+    ],
+)
+def test_prove_proves(lhs, rhs, assuming, method):
+    r = rot.proofs.prove(lhs, rhs, assuming=assuming)
+    assert r.holds, r.detail
+    assert r.method == method
+    assert isinstance(r, rot.proofs.Result) and r.statement
+    assert (r.certificate is not None) == (method in ("groebner", "trig"))
+
+
+def test_prove_says_why_not():
+    r = rot.proofs.prove(q * p, p * q)
+    assert not r.holds and r.detail.startswith("nonzero residual 1: ")
+    r = rot.proofs.prove(q.inverse(), q.conj())  # true only for unit q
+    assert not r.holds and r.method == "cancel"
+    r = rot.proofs.prove(q.norm_squared(), 2, assuming=[UNIT_Q])
+    assert not r.holds and "remainder" in r.detail and r.certificate is None
+    r = rot.proofs.prove(sp.sin(x), sp.cos(x))
+    assert not r.holds and r.method == "trig"
+    assert not rot.proofs.prove([True, False]).holds
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "reason"),
+    [
+        ({"lhs": x / 2, "rhs": 0.5 * x}, "Float"),
+        ({"lhs": x, "rhs": sp.Float(1)}, "Float"),
+        ({"lhs": sp.eye(2), "rhs": sp.eye(3)}, "matrix"),
+        ({"lhs": [x, y], "rhs": [x]}, "2 entries with 1"),
+        ({"lhs": q, "rhs": sp.eye(2)}, "Quaternion with a Matrix"),
+        ({"lhs": sp.eye(2), "rhs": 1}, "Matrix with a scalar"),
+        ({"lhs": [], "rhs": []}, "no residuals"),
+        ({"lhs": x, "rhs": x, "assuming": [x - 1, x - 2]}, "inconsistent"),
+        ({"lhs": x, "rhs": x, "assuming": [x], "method": "expand"}, "no assumptions"),
+        ({"lhs": x, "rhs": x, "method": "groebner"}, "needs relations"),
+        ({"lhs": True, "rhs": 1, "method": "exact"}, "no rhs"),
+        ({"lhs": x, "method": "exact"}, "booleans"),
+        ({"lhs": x, "method": "numeric"}, "unknown method"),
+        ({"lhs": sp.cos(x / 2) ** 2, "rhs": (1 + sp.cos(x)) / 2}, "cannot decide"),
+        ({"lhs": x, "rhs": x, "assuming": [x < 1]}, "boolean"),
+    ],
+)
+def test_prove_refuses(kwargs, reason):
+    r = rot.proofs.prove(**kwargs)
+    assert not r.holds
+    assert r.detail.startswith("refused: ") and reason in r.detail, r.detail
+
+
+def test_prove_statement():
+    r = rot.proofs.prove(x**2 - 1, (x - 1) * (x + 1), assuming=[sp.Eq(x, 2), y])
+    assert (
+        r.statement == r"x^{2} - 1 = \left(x - 1\right) \left(x + 1\right) \quad\text{if } "
+        r"x = 2,\ y = 0"
+    )
+    assert rot.proofs.prove(x, x, statement=r"x = x").statement == "x = x"
+    assert "claim" not in r._repr_markdown_() and "proven" in r._repr_markdown_()
+
+
+# --- certificates --------------------------------------------------------------------------
+
+from dataclasses import replace  # noqa: E402
+
+from rotations.proofs import _groebner, _verify  # noqa: E402
+
+
+def certificate(*args, **kwargs):
+    r = rot.proofs.prove(*args, **kwargs)
+    assert r.holds and r.certificate is not None, r.detail
+    assert _verify.verify(r.certificate) == ""
+    return r.certificate
+
+
+def test_certificates_are_combinations_of_the_relations():
+    cert = certificate(q.inverse(), q.conj(), assuming=[UNIT_Q])
+    (g,) = cert.relations
+    assert sp.expand(g - (q.norm_squared() - 1)) == 0 and cert.kinds[0][0] == "assumed"
+    for e in cert.entries:
+        assert sp.expand(e.numerator - e.cofactors[0] * g) == 0
+    trig = certificate(rot.rot_x(x).T * rot.rot_x(x), sp.eye(3))
+    assert {k[0] for k in trig.kinds} == {"pythagoras"}
+    root = certificate(
+        sp.sqrt(x**2 + y**2) * (sp.sqrt(y**2 + x**2) + 1), x**2 + y**2 + sp.sqrt(x**2 + y**2)
+    )
+    assert root.method == "trig" and [k[0] for k in root.kinds] == ["root"]
+
+
+def test_relations_that_are_not_a_groebner_basis():
+    # x y - 1 and x² - y share the variable x in their leading monomials
+    rels = [x * y - 1, x**2 - y]
+    cert = certificate(y**3, 1, assuming=rels)
+    assert len(cert.entries[0].cofactors) == 2
+    M = sp.Matrix(3, 3, sp.symbols("m1:10"))
+    G = M.T * M - sp.eye(3)
+    cert = certificate(M.det() ** 2, 1, assuming=[G[i, j] for i in range(3) for j in range(i, 3)])
+    relations = [G[i, j] for i in range(3) for j in range(i, 3)]
+    assert not rot.proofs.prove(M.det(), 1, assuming=relations).holds  # det = -1 is allowed too
+
+
+def test_lift_agrees_on_membership():
+    from sympy.polys.orderings import lex
+    from sympy.polys.rings import PolyRing
+
+    R = PolyRing([x, y], sp.QQ, lex)
+    F = [R(x * y - 1), R(x**2 - y)]
+    assert not _groebner.coprime_leading_monomials(F)
+    (cs,), inconsistent = _groebner.lift([R(y**3 - 1)], F)
+    assert not inconsistent
+    assert sum((c * f for c, f in zip(cs, F, strict=True)), R.zero) == R(y**3 - 1)
+    assert _groebner.lift([R(y - 1)], F)[0] == [None]
+    assert _groebner.lift([R(y)], [R(x * y - 1), R(x * y)])[1]  # 1 is in the ideal
+
+
+def tampered(cert, **changes):
+    return _verify.verify(replace(cert, **changes))
+
+
+def test_a_tampered_certificate_fails():
+    cert = certificate(q.inverse(), q.conj(), assuming=[UNIT_Q])
+    e = cert.entries[0]
+    bad = replace(e, cofactors=(e.cofactors[0] + 1,))
+    assert "combination" in tampered(cert, entries=(bad, *cert.entries[1:]))
+    bad = replace(e, residual=e.residual + 1)
+    assert "algebraic form" in tampered(cert, entries=(bad, *cert.entries[1:]))
+    bad = replace(e, denominator=e.denominator * 2)
+    assert "denominator" in tampered(cert, entries=(bad, *cert.entries[1:]))
+    assert "not assumption" in tampered(cert, relations=(q.a**2 - 1,))  # a relation made up
+    assert "does not exist" in tampered(cert, kinds=(("assumed", 3, 1),))
+    assert "reason" in tampered(cert, kinds=())
+    assert "known reason" in tampered(cert, kinds=(("axiom",),))
+    trig = certificate(sp.sin(x) ** 2, 1 - sp.cos(x) ** 2)
+    S, C = trig.kinds[0][1:]
+    assert "sin² + cos² - 1" in tampered(trig, relations=(S**2 - C**2 - 1,))
+    names = tuple((k, sp.cos(x) if v == sp.sin(x) else v) for k, v in trig.names)
+    assert tampered(trig, names=names) != ""
+    root = certificate(sp.sqrt(y) * (sp.sqrt(y) + 1), y + sp.sqrt(y))
+    s = root.kinds[0][1]
+    assert tampered(root, relations=(s**2 - y - 1,)) != ""
+    assert "square root" in tampered(root, names=((s, y),))
+
+
+def test_catalogue_certificates_are_checked(monkeypatch):
+    # a lift that hands out wrong cofactors: the proof is reported as unproduced, not proven
+    monkeypatch.setattr(
+        _groebner, "lift", lambda nums, F: ([[f.ring.zero for f in F] for _ in nums], False)
+    )
+    r = rot.proofs.check("2.2-unit-is-rotation")
+    assert not r.holds and "could not be produced" in r.detail
+
+
+# --- the registry --------------------------------------------------------------------------
+
+from rotations.proofs import _core  # noqa: E402
+
+
+@pytest.fixture
+def scratch_registry(monkeypatch):
+    monkeypatch.setattr(_core, "_REGISTRY", dict(_core._REGISTRY))
+    return _core._REGISTRY
+
+
+def test_the_documented_way_to_add_an_identity(scratch_registry):
+    from rotations.proofs._core import quat, unit_relation
+
+    q = quat("1")
+
+    @rot.proofs.identity(
+        "2.2-unit-inverse-is-conjugate",
+        "2.2",
+        r"|q| = 1 \Rightarrow q^{-1} = q^*",
+        "groebner",
+        covers=("Quaternion.inverse", "Quaternion.conj"),
+    )
+    def _():
+        return Goal(q.inverse() - q.conj(), assuming=[unit_relation(q)])
+
+    r = rot.proofs.check("2.2-unit-inverse-is-conjugate")
+    assert r.holds and r.certificate is not None
+    ids = [i.id for i in rot.proofs.catalogue("2.2")]
+    assert ids[-1] == "2.2-unit-inverse-is-conjugate"
+    assert rot.proofs.certify("2.2-unit-inverse-is-conjugate")[1] == "re-verified"
+
+
+@pytest.mark.parametrize(
+    ("args", "kwargs", "reason"),
+    [
+        (("2.2-p1-norm", "2.2", "s", "expand"), {}, "duplicate"),
+        (("2.2-new", "2.2", "s", "numeric"), {}, "unknown method"),
+        (("9.9-new", "9.9", "s", "expand"), {}, "unknown section"),
+        (("new", "2.2", "s", "expand"), {}, "must start with its section"),
+        (("2.2-new", "2.2", "", "expand"), {}, "statement"),
+        (("2.2-new", "2.2", "s", "expand"), {"relations": (x,)}, "takes no relations"),
+        (("2.2-new", "2.2", "s", "groebner"), {"subs": {x: 2 * y}}, "only the trig"),
+        (("2.2-new", "2.2", "s", "groebner"), {"relations": (x - 0.5,)}, "Float"),
+        (("2.2-new", "2.2", "s", "expand"), {"covers": ("Quaternion.spin",)}, "not a public"),
+    ],
+)
+def test_registration_checks(scratch_registry, args, kwargs, reason):
+    with pytest.raises(ValueError, match=reason):
+        rot.proofs.identity(*args, **kwargs)(lambda: x - x)
+
+
+def test_registry_keeps_the_order_of_the_notes(monkeypatch):
+    shuffled = dict(reversed(list(_core._REGISTRY.items())))
+    monkeypatch.setattr(_core, "_REGISTRY", shuffled)
+    rot.proofs.identity("1.1-late", "1.1", "s", "expand")(lambda: x - x)
+    sections = [i.section for i in rot.proofs.catalogue()]
+    assert sections == sorted(sections, key=rot.proofs.SECTIONS.index)
+    assert [i.id for i in rot.proofs.catalogue("1.1")][-1] == "1.1-late"

@@ -96,12 +96,12 @@ __all__ = [
 #: Public functions that are tested but not proved, and why (the table of what is proved
 #: lists them so; every other public name must be covered by some identity).
 NOT_PROVED = {
-    "nearest_rotation": "an SVD (numpy.linalg.svd), an iterative numeric algorithm with no "
-    "symbolic form; tested against scipy and on perturbed rotations",
-    "Quaternion.from_array": "moves numbers into the four components, no formula; tested",
-    "Quaternion.to_array": "moves the four components into an array, no formula; tested",
-    "Quaternion.components": "returns the four components, no formula; tested",
-    "Quaternion.shape": "the shape of a batch, no formula; tested",
+    "nearest_rotation": "an SVD (numpy.linalg.svd), a numeric algorithm with no symbolic "
+    "form; tested against scipy and on perturbed rotations",
+    "Quaternion.from_array": "moves numbers into the four components: no formula to prove",
+    "Quaternion.to_array": "moves the four components into an array: no formula to prove",
+    "Quaternion.components": "returns the four components: no formula to prove",
+    "Quaternion.shape": "the shape of a batch: no formula to prove",
 }
 
 
@@ -176,9 +176,10 @@ def _cell(text: str) -> str:
 class Report(list):
     """A list of :class:`Result` that a notebook shows as a table.
 
-    The table has the columns identity, statement, method and verdict, and a column
-    certificate when ``certificates`` (the statuses of :func:`certify`) are given; the
-    time each decision took and why one failed are in :meth:`details`.
+    The table has the columns identity, statement, method and verdict; when
+    ``certificates`` (the statuses of :func:`certify`) are given, the verdict says whether
+    the certificate was re-verified. The time each decision took, and why one failed, are
+    in :meth:`details`.
     """
 
     def __init__(self, results=(), certificates=None):
@@ -202,19 +203,15 @@ class Report(list):
         return text
 
     def _repr_markdown_(self) -> str:
-        head = "| identity | statement | method | verdict |"
-        if self.certificates is not None:
-            head += " certificate |"
-        lines = [head, "|---" * head.count(" | ") + "|---|"]
+        lines = ["| identity | statement | method | verdict |", "|---|---|---|---|"]
         for k, r in enumerate(self):
             verdict = "✔ proven" if r.holds else "✘ **failed**"
-            row = f"| `{r.id}` | ${_cell(r.statement)}$ | {r.method} | {verdict} |"
-            if self.certificates is not None:
-                status = self.certificates[k]
-                row += " ✔ re-verified |" if status == "re-verified" else (
-                    " not needed |" if status == "none needed" else f" ✘ **{_cell(status)}** |"
-                )  # fmt: skip
-            lines.append(row)
+            status = None if self.certificates is None else self.certificates[k]
+            if status == "re-verified":
+                verdict += ", certificate re-verified"
+            elif status not in (None, "none needed", "no proof"):
+                verdict += f", ✘ **certificate {_cell(status)}**"
+            lines.append(f"| `{r.id}` | ${_cell(r.statement)}$ | {r.method} | {verdict} |")
         lines.append("\n" + self.summary())
         return "\n".join(lines)
 
@@ -259,12 +256,29 @@ def coverage() -> list[tuple[str, list[str], str]]:
     return [(n, covering.get(n, []), NOT_PROVED.get(n, "")) for n in public_names()]
 
 
+def _families(ids: list[str]) -> list[str]:
+    """Ids grouped by what precedes their last dash: ``euler-lock-d-…`` (24 identities)."""
+    groups: dict[str, list[str]] = {}
+    for i in ids:
+        groups.setdefault(i.rsplit("-", 1)[0], []).append(i)
+    out = []
+    for prefix, members in groups.items():
+        if len(members) < 3:
+            out += [f"`{i}`" for i in members]
+        elif len(members) <= 4:
+            suffixes = ",".join(i.rsplit("-", 1)[1] for i in members)
+            out.append(f"`{prefix}-{{{suffixes}}}`")
+        else:
+            out.append(f"`{prefix}-…` ({len(members)} identities)")
+    return out
+
+
 def coverage_markdown() -> str:
-    """:func:`coverage` as a Markdown table."""
+    """:func:`coverage` as a Markdown table (families of ids shown once, with their count)."""
     lines = ["| function or method | proved by |", "|---|---|"]
     for name, ids, note in coverage():
         if ids:
-            cell = ", ".join(f"`{i}`" for i in ids)
+            cell = ", ".join(_families(ids))
         elif note:
             cell = f"tested, not proved: {_cell(note)}"
         else:

@@ -10,8 +10,9 @@ the relations :math:`S^2 + C^2 - 1` (with :math:`S = \sin x`, :math:`C = \cos x`
 :math:`s^2 - B` (with :math:`s = \sqrt B`). The cofactors :math:`c_i` are the
 *certificate*: whoever doubts the proof multiplies out :math:`\sum_i c_i g_i` and compares
 it with :math:`N`. Nothing else is needed, which is the point: this module imports no
-Gröbner code and none of the code that found the cofactors. It uses ``sympy.expand``
-(with ``trig=True`` to tie a residual to its algebraic form, which expands sines and
+Gröbner code and none of the code that found the cofactors. It multiplies out with
+sympy's sparse polynomials over the rationals (and ``sympy.expand``
+with ``trig=True``, to tie a residual to its algebraic form: it expands sines and
 cosines of sums and multiples), ``together`` and ``fraction`` (to put a rational
 expression over one denominator), and substitution.
 
@@ -84,6 +85,10 @@ class Certificate:
 
 def _zero(e) -> bool:
     """True when the rational expression ``e`` is identically zero (over one denominator)."""
+    if e == 0:
+        return True
+    if not any(p.exp.is_negative for p in e.atoms(sp.Pow)):
+        return sp.expand(e) == 0  # a polynomial in its atoms
     num, _ = sp.fraction(sp.together(e))  # e = num / den as rational functions
     return sp.expand(num) == 0
 
@@ -91,6 +96,28 @@ def _zero(e) -> bool:
 def _same(x, y) -> bool:
     """``x`` and ``y`` are the same function once sines and cosines are expanded."""
     return _zero(sp.expand(x, trig=True) - sp.expand(y, trig=True))
+
+
+def _combination(numerator, cofactors, relations) -> bool:
+    """``numerator == sum(c * g)``, multiplied out as sparse polynomials over QQ.
+
+    Every symbol or other atom (a function, ``pi``) is a variable; the products and the sum
+    are exact. (This is ``expand``, done on dictionaries of monomials, which is much faster
+    than on expression trees.)
+    """
+    from sympy.polys.polytools import parallel_poly_from_expr
+    from sympy.polys.rings import PolyRing
+
+    exprs = [sp.sympify(e) for e in (numerator, *cofactors, *relations)]
+    if all(e.is_number for e in exprs):
+        total = sum((c * g for c, g in zip(cofactors, relations, strict=True)), sp.S.Zero)
+        return sp.expand(numerator - total) == 0
+    polys, opt = parallel_poly_from_expr(exprs, domain=sp.QQ)
+    ring = PolyRing([sp.Dummy() for _ in opt.gens], sp.QQ)
+    N, *rest = (ring.from_dict(p.rep.to_dict()) for p in polys)
+    C, G = rest[: len(cofactors)], rest[len(cofactors) :]
+    total = sum((c * g for c, g in zip(C, G, strict=True)), ring.zero)
+    return total == N
 
 
 def verify(cert: Certificate) -> str:
@@ -149,9 +176,6 @@ def verify(cert: Certificate) -> str:
             return f"residual {k} is not its algebraic form"
         if e.denominator == 0 or not _zero(e.algebraic - e.numerator / e.denominator):
             return f"residual {k}: the numerator over the denominator is not the residual"
-        combination = sum(
-            (c * g for c, g in zip(e.cofactors, cert.relations, strict=True)), sp.S.Zero
-        )
-        if sp.expand(e.numerator - combination) != 0:
+        if not _combination(e.numerator, e.cofactors, cert.relations):
             return f"residual {k}: the numerator is not the combination of the relations"
     return ""
