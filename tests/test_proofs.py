@@ -105,9 +105,9 @@ def _flip_entry(method, i, j):
     return planted
 
 
-def _bad_product(q, p):
-    a, b, c, d = ORIGINAL_PRODUCT(q, p)
-    return a, b, c + 2 * q.d * p.b, d  # the sign of d1 b2 in the J part
+def _bad_product(xp, a1, b1, c1, d1, a2, b2, c2, d2):
+    a, b, c, d = ORIGINAL_PRODUCT(xp, a1, b1, c1, d1, a2, b2, c2, d2)
+    return a, b, c + 2 * d1 * b2, d  # the sign of d1 b2 in the J part
 
 
 ORIGINAL_PRODUCT = quaternion_module._hamilton
@@ -129,7 +129,9 @@ def test_planted_sign_error_is_caught(monkeypatch, target, replacement, must_fai
         monkeypatch.setattr(quaternion_module, "_hamilton", replacement)
     else:
         monkeypatch.setattr(rot.Quaternion, target, replacement)
-    assert not proofs.check(must_fail).holds
+    result = proofs.check(must_fail)
+    assert not result.holds
+    assert result.detail.startswith(("nonzero residual", "residual")), result.detail  # not a crash
 
 
 def test_planted_error_in_euler_extraction_is_caught(monkeypatch):
