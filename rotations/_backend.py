@@ -9,6 +9,11 @@ from typing import Any
 
 import numpy as np
 
+try:  # numpy >= 2: the floating-point error state is a context variable
+    from numpy._core._ufunc_config import _extobj_contextvar, _make_extobj
+except ImportError:  # pragma: no cover - numpy 1.26
+    _extobj_contextvar = _make_extobj = None
+
 
 def is_symbolic(*values: Any) -> bool:
     """True when any value (or any item of a list/tuple) is a sympy object.
@@ -102,7 +107,7 @@ def assemble(rows: list[list[Any]], symbolic: bool):
 # branches takes the branch as an optional keyword; the numeric namespaces decide it, and a
 # proof names it, so that each branch is proved under its own condition.
 
-BLOCK = 32768
+BLOCK = 8192
 
 # The default tolerance of every check that a matrix is a rotation (rotations.matrices.ATOL).
 ATOL = 1e-6
@@ -164,6 +169,10 @@ class PY:
     sqrt, cos, sin, atan2, pi = math.sqrt, math.cos, math.sin, math.atan2, math.pi
 
     @staticmethod
+    def cos_sin(x):
+        return math.cos(x), math.sin(x)
+
+    @staticmethod
     def where(cond, x, y):
         return x if cond else y
 
@@ -198,32 +207,97 @@ class PY:
         return (f, *(v * f for v in values))
 
 
-class NP:
-    """Array namespace: numpy."""
+class _Choice:
+    """Which of several arrays is the largest, element by element, as 0/1 weights (one 1 per
+    element: the first of equal largest values, as ``np.argmax``)."""
 
-    sqrt, cos, sin, atan2, where, pi = np.sqrt, np.cos, np.sin, np.arctan2, np.where, np.pi
+    __slots__ = ("weights",)
+
+    def __init__(self, values):
+        largest = values[0]
+        for v in values[1:]:
+            largest = np.maximum(largest, v)
+        taken = values[0] == largest
+        weights = [taken.astype(float)]
+        for v in values[1:-1]:
+            mine = (v == largest) & ~taken
+            taken = taken | mine
+            weights.append(mine.astype(float))
+        weights.append((~taken).astype(float))
+        self.weights = weights
+
+
+class NP:
+    """Array namespace: numpy.
+
+    Where numpy's own loop is slow on this kind of block, the namespace computes the same
+    function in fewer or faster passes: the cosine and sine of one angle from one vectorised
+    tangent, the choice among arrays by 0/1 weights instead of ``np.choose``, the angle wrap
+    without ``%``. The tests check each against numpy's function at the inputs where it
+    could lose digits. A component that is the same for the whole batch may come as a
+    scalar (``np.float64``): every function here broadcasts.
+    """
+
+    sqrt, cos, sin, atan2, pi = np.sqrt, np.cos, np.sin, np.arctan2, np.pi
 
     any = staticmethod(np.any)
 
     @staticmethod
+    def where(cond, x, y):
+        """``np.where``; between two integers (a sign, say) as y + (x − y)·cond in floats, exact
+        and without ``np.where``'s slow loop on a mask that changes from element to element."""
+        if type(x) is int and type(y) is int and isinstance(cond, np.ndarray):
+            out = np.multiply(cond, float(x - y))
+            out += y
+            return out
+        return np.where(cond, x, y)
+
+    @staticmethod
+    def cos_sin(x):
+        """(cos x, sin x) from t = tan(x/2): cos x = 1 − 2t²/(1 + t²), sin x = 2t/(1 + t²).
+
+        One vectorised tangent instead of numpy's scalar sine and cosine loops. The sine is
+        within 3 ulp of sin x, the cosine within 4e-16 of cos x (absolutely: near a zero of
+        the cosine its relative error grows, as that of any cosine of a rounded angle would);
+        both are exact for |x| < 1e-8. |t| stays below about 1e19 for every float, so t²
+        does not overflow.
+        """
+        t = np.tan(x * 0.5)
+        t2 = t * t
+        r = 1.0 / (1.0 + t2)
+        return 1.0 - (t2 + t2) * r, (t + t) * r
+
+    @staticmethod
     def argmax(*values):
-        return np.argmax(np.stack(values), axis=0)
+        return _Choice(values)
 
     @staticmethod
     def maxabs(*values):
         out = np.abs(values[0])
         for v in values[1:]:
-            np.maximum(out, np.abs(v), out=out)
+            out = np.maximum(out, np.abs(v))
         return out
 
     @staticmethod
     def choose(k, options):
-        return np.choose(k, options)
+        """``options[k]`` element by element: a weighted sum with one weight 1, the others 0
+        (exact: x·1 = x, and the other terms are zeros)."""
+        if not isinstance(k, _Choice):
+            return np.choose(k, options)
+        w = k.weights
+        total = options[0] * w[0]
+        for x, wx in zip(options[1:], w[1:], strict=True):
+            total += x * wx
+        return total
 
     @staticmethod
     def wrap(x):
-        """The angles in (-π, π]."""
-        return np.pi - (np.pi - x) % (2.0 * np.pi)
+        """The angles in (-π, π]: x − 2πk with k the integer nearest to x/(2π), then the
+        ends moved in (a value at −π, or rounded past π, by one turn)."""
+        turn = 2.0 * np.pi
+        y = x - turn * np.rint(x * (1.0 / turn))
+        y = np.where(y <= -np.pi, y + turn, y)
+        return np.where(y > np.pi, y - turn, y)
 
     @staticmethod
     def out_of_range(n2) -> bool:
@@ -259,6 +333,10 @@ class _Symbolic:
     @staticmethod
     def atan2(y, x):
         return sympy().atan2(y, x)
+
+    @staticmethod
+    def cos_sin(x):
+        return sympy().cos(x), sympy().sin(x)
 
     @staticmethod
     def where(cond, x, y):
@@ -313,26 +391,95 @@ def namespace(*values):
     return SP if is_symbolic(*values) else PY
 
 
-def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=None):
-    """Run ``kernel`` over flat, equally long input arrays, block by block.
+_IGNORING: dict = {}  # (the caller's error state, invalid) -> the same with them ignored
+
+
+def _ignoring(invalid: bool = False):
+    """The caller's floating-point error state with overflow (and, with ``invalid``, invalid
+    operations) ignored; made once per state of the caller, as np.errstate makes it per call."""
+    current = _extobj_contextvar.get()
+    extobj = _IGNORING.get((current, invalid))
+    if extobj is None:
+        extobj = _make_extobj(over="ignore", invalid="ignore" if invalid else None)
+        if len(_IGNORING) > 64:  # a caller that makes new error states all the time
+            _IGNORING.clear()
+        _IGNORING[current, invalid] = extobj
+    return extobj
+
+
+class ignore_overflow:  # noqa: N801 - used like np.errstate
+    """``np.errstate(over="ignore")`` (and ``invalid="ignore"`` with ``invalid``) at a
+    fraction of its cost: an overflow gives inf without a warning, and the callers rescale or
+    refuse such results."""
+
+    __slots__ = ("invalid", "token")
+
+    def __init__(self, invalid: bool = False):
+        self.invalid = invalid
+
+    def __enter__(self):
+        if _extobj_contextvar is None:  # pragma: no cover - numpy 1.26
+            self.token = np.errstate(over="ignore", invalid="ignore" if self.invalid else None)
+            self.token.__enter__()
+        else:
+            self.token = _extobj_contextvar.set(_ignoring(self.invalid))
+
+    def __exit__(self, *exc):
+        if _extobj_contextvar is None:  # pragma: no cover
+            self.token.__exit__(*exc)
+        else:
+            _extobj_contextvar.reset(self.token)
+
+
+def _run_ignoring_overflow(kernel, inputs, invalid: bool = False):
+    """``kernel(*inputs)`` with overflow ignored (the fast form of :class:`ignore_overflow`)."""
+    if _extobj_contextvar is None:  # pragma: no cover - numpy 1.26
+        with np.errstate(over="ignore", invalid="ignore" if invalid else None):
+            return kernel(*inputs)
+    token = _extobj_contextvar.set(_ignoring(invalid))
+    try:
+        return kernel(*inputs)
+    finally:
+        _extobj_contextvar.reset(token)
+
+
+def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=None,
+            block: int | None = None, invalid: bool = False):  # fmt: skip
+    """Run ``kernel`` over flat, equally long input arrays (or scalars), block by block.
 
     Returns an array ``(count, *shape)`` (structure of arrays) if ``soa``, else
     ``(*shape, *trailing)`` with the ``count`` entries laid out along the last axes. Large
     batches are shared among :data:`THREADS` worker threads: numpy releases the GIL inside
-    its loops, so the blocks of different threads run at the same time.
+    its loops, so the blocks of different threads run at the same time. A batch of one
+    block runs in the calling thread, with no buffer. An overflow gives inf without a warning
+    (the kernels rescale, the callers refuse), and so does inf − inf with ``invalid``.
     """
-    n = int(np.prod(shape, dtype=np.int64))
+    n = math.prod(shape)
+    block = block or BLOCK
+    if 0 < n <= block:  # an overflowing |q|² is rescaled by the kernel
+        values = _run_ignoring_overflow(kernel, inputs, invalid)
+        if soa:
+            out = np.empty((count, n))
+            for j, v in enumerate(values):
+                out[j] = v
+            return out.reshape((count, *shape))
+        out = np.empty((n, count))
+        for j, v in enumerate(values):
+            out[:, j] = v
+        return out.reshape((*shape, *(trailing or (count,))))
     out = np.empty((count, n)) if soa else np.empty((n, count))
 
     def run(first: int, step: int) -> None:
-        with np.errstate(over="ignore"):  # an overflowing |q|² is rescaled by the kernel
-            blocks(first, step)
+        _run_ignoring_overflow(blocks, (first, step), invalid)
+
+    sliced = [isinstance(x, np.ndarray) for x in inputs]  # scalars go in whole
 
     def blocks(first: int, step: int) -> None:
-        buffer = None if soa else np.empty((count, min(n, BLOCK)))
-        for start in range(first * BLOCK, n, step * BLOCK):
-            stop = min(n, start + BLOCK)
-            values = kernel(*(x[start:stop] for x in inputs))
+        buffer = None if soa else np.empty((count, block))
+        for start in range(first * block, n, step * block):
+            stop = min(n, start + block)
+            part_in = [x[start:stop] if s else x for x, s in zip(inputs, sliced, strict=True)]
+            values = kernel(*part_in)
             if soa:
                 for j, v in enumerate(values):
                     out[j, start:stop] = v
@@ -342,7 +489,7 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
                     part[j] = v
                 out[start:stop] = part.T
 
-    workers = min(THREADS, n // (2 * BLOCK))
+    workers = min(THREADS, n // (2 * block))
     if workers > 1:
         for job in [_pool().submit(run, k, workers) for k in range(workers)]:
             job.result()
@@ -360,6 +507,14 @@ def flat(x, shape) -> np.ndarray:
     return np.broadcast_to(x, shape).reshape(-1)
 
 
+def flat_or_scalar(x, shape):
+    """``x`` flattened over ``shape``, or as one ``np.float64`` if it is a single number: a
+    kernel then computes what depends on it once per block instead of once per element."""
+    if np.ndim(x) == 0:
+        return np.float64(x)
+    return flat(x, shape)
+
+
 def evaluate(kernel, comps, shape, count, *, soa=True, trailing=None, symbolic=False):
     """Run ``kernel`` on sympy (``symbolic``), on floats (shape ``()``) or blockwise on arrays.
 
@@ -370,5 +525,5 @@ def evaluate(kernel, comps, shape, count, *, soa=True, trailing=None, symbolic=F
         return kernel(SP, *comps)
     if shape == ():
         return kernel(PY, *(float(c) for c in comps))
-    ins = [flat(c, shape) for c in comps]
+    ins = [flat_or_scalar(c, shape) for c in comps]
     return blocked(lambda *x: kernel(NP, *x), ins, count, soa, shape, trailing)

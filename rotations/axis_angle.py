@@ -16,7 +16,7 @@ from ._backend import (
     as_finite,
     assemble,
     blocked,
-    flat,
+    flat_or_scalar,
     is_symbolic,
     sympy,
     trailing_shape,
@@ -63,7 +63,7 @@ def axis_angle_to_matrix(axis: ArrayLike, angle: ArrayLike):
     if w.ndim == 1 and theta.ndim == 0:
         return np.array(_rodrigues(PY, *w.tolist(), float(theta))).reshape(3, 3)
     shape = np.broadcast_shapes(w.shape[:-1], theta.shape)
-    ins = [flat(w[..., k], shape) for k in range(3)] + [flat(theta, shape)]
+    ins = [flat_or_scalar(w[..., k], shape) for k in range(3)] + [flat_or_scalar(theta, shape)]
     return blocked(lambda *x: _rodrigues(NP, *x), ins, 9, False, shape, (3, 3))
 
 
@@ -74,7 +74,7 @@ def _rodrigues(xp, w1, w2, w3, theta) -> tuple:
         raise ValueError("axis has zero length; expected a nonzero 3-vector")
     length = xp.sqrt(n2)
     n1, n2, n3 = w1 / length, w2 / length, w3 / length
-    sh, ch = xp.sin(theta / 2), xp.cos(theta / 2)  # two sines instead of three
+    ch, sh = xp.cos_sin(theta / 2)  # of the half angle, instead of three of the angle
     v = 2 * sh * sh
     c, s = 1 - v, 2 * sh * ch
     return (c + v * n1 * n1, v * n1 * n2 - s * n3, v * n1 * n3 + s * n2,

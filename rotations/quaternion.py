@@ -515,8 +515,8 @@ class Quaternion:
         if self.shape == () and x.ndim == 1:
             return np.array(_rotated(PY, *self.components(), *x.tolist()))
         shape = np.broadcast_shapes(self.shape, x.shape[:-1])
-        ins = [flat(c, shape) for c in self.components()] + [
-            flat(x[..., k], shape) for k in range(3)
+        ins = [flat_or_scalar(c, shape) for c in self.components()] + [
+            flat_or_scalar(x[..., k], shape) for k in range(3)
         ]
         return blocked(lambda *y: _rotated(NP, *y), ins, 3, False, shape)
 
@@ -587,7 +587,7 @@ class Quaternion:
         if w.ndim == 1 and theta.ndim == 0:
             return cls._new(*_from_axis_angle(PY, *w.tolist(), float(theta)), False)
         shape = np.broadcast_shapes(w.shape[:-1], theta.shape)
-        ins = [flat(w[..., k], shape) for k in range(3)] + [flat(theta, shape)]
+        ins = [flat_or_scalar(w[..., k], shape) for k in range(3)] + [flat_or_scalar(theta, shape)]
         out = blocked(lambda *x: _from_axis_angle(NP, *x), ins, 4, True, shape)
         return cls._new(out[0], out[1], out[2], out[3], False)
 
@@ -837,7 +837,7 @@ def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -
     kernel = _slerp if shortest else _slerp_long
     if shape == ():
         return Quaternion._new(*kernel(PY, *comps, float(t)), False)
-    ins = [flat(x, shape) for x in (*comps, t)]
+    ins = [flat_or_scalar(x, shape) for x in (*comps, t)]
     out = blocked(lambda *x: kernel(NP, *x), ins, 4, True, shape)
     return Quaternion._new(out[0], out[1], out[2], out[3], False)
 

@@ -1,0 +1,185 @@
+"""The numeric shortcuts of the array namespace agree with numpy's own functions.
+
+``rotations._backend.NP`` computes some functions in fewer or faster passes than numpy does
+(the cosine and sine from one tangent, the choice among arrays by weights, the angle wrap
+without ``%``, a sign between two integers without ``np.where``), and ``blocked`` passes a
+component that is the same for the whole batch as a scalar. Each is checked here against the
+plain numpy result, at the inputs where it could lose digits.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import rotations as rot
+from rotations import Quaternion, _backend
+from rotations._backend import NP, PY, blocked, ignore_overflow
+
+RNG = np.random.default_rng(20261215)
+
+# angles where a half-angle tangent could lose digits: near 0, ±π/2 (the cosine cancels),
+# ±π (the tangent is huge), odd multiples of π, large and tiny angles, subnormals
+HARD_ANGLES = np.concatenate(
+    [
+        RNG.uniform(-np.pi, np.pi, 2000),
+        np.pi - RNG.uniform(0, 1e-6, 200),
+        -np.pi + RNG.uniform(0, 1e-6, 200),
+        np.pi / 2 + RNG.uniform(-1e-6, 1e-6, 200),
+        -np.pi / 2 + RNG.uniform(-1e-6, 1e-6, 200),
+        [0.0, -0.0, np.pi, -np.pi, np.pi / 2, -np.pi / 2, 2 * np.pi, 3 * np.pi, -5 * np.pi],
+        np.nextafter(np.pi, 0) * np.arange(-7, 8),
+        RNG.uniform(-1e-8, 1e-8, 200),
+        [1e-300, -1e-300, 5e-324, 1e-310, 2.0**-1022],
+        RNG.uniform(-100, 100, 500),
+        RNG.uniform(-1e6, 1e6, 200),
+        RNG.uniform(-1e15, 1e15, 100),
+        [1e300, -1e300, 1.7e308],
+    ]
+)
+
+
+def test_cos_sin_from_one_tangent():
+    cos, sin = NP.cos_sin(HARD_ANGLES)
+    # the sine to a few units in the last place, relative, everywhere
+    ulp = np.spacing(np.abs(np.sin(HARD_ANGLES)))
+    assert np.all(np.abs(sin - np.sin(HARD_ANGLES)) <= 4 * ulp)
+    # the cosine to a few times 1e-16, absolute (near its zeros the relative error grows,
+    # as that of any cosine of a rounded angle does)
+    assert np.max(np.abs(cos - np.cos(HARD_ANGLES))) <= 4e-16
+    # cos² + sin² = 1 to rounding, and the exact values at 0
+    assert np.max(np.abs(cos * cos + sin * sin - 1)) <= 8e-16
+    c0, s0 = NP.cos_sin(np.array([0.0]))
+    assert c0[0] == 1.0 and s0[0] == 0.0
+
+
+def test_cos_sin_small_angles_keep_every_digit():
+    x = np.concatenate([RNG.uniform(-1e-8, 1e-8, 500), [1e-300, -1e-200, 2.0**-1000]])
+    cos, sin = NP.cos_sin(x)
+    assert np.array_equal(sin, np.sin(x)) and np.array_equal(cos, np.cos(x))
+
+
+def test_cos_sin_of_a_scalar_and_of_symbols():
+    cos, sin = NP.cos_sin(np.float64(0.5))
+    assert math.isclose(cos, math.cos(0.5), abs_tol=4e-16)
+    assert math.isclose(sin, math.sin(0.5), rel_tol=4e-16)
+    assert PY.cos_sin(0.5) == (math.cos(0.5), math.sin(0.5))
+    import sympy as sp
+
+    t = sp.Symbol("t")
+    assert _backend.SP.cos_sin(t) == (sp.cos(t), sp.sin(t))
+
+
+@pytest.mark.parametrize("k", [2, 3, 4])
+def test_choice_by_weights_is_argmax_and_choose(k):
+    values = [RNG.integers(-3, 4, 1000).astype(float) for _ in range(k)]  # many ties
+    values[0][:5] = np.nan  # NaN is never the largest and is chosen by neither
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        choice = NP.argmax(*values)
+    weights = np.array(choice.weights)
+    assert np.all(weights.sum(axis=0) == 1) and set(np.unique(weights)) <= {0.0, 1.0}
+    expected = np.argmax(np.stack(values)[:, 5:], axis=0)
+    assert np.array_equal(np.argmax(weights[:, 5:], axis=0), expected)
+    options = [RNG.normal(size=1000) for _ in range(k)]
+    got = NP.choose(choice, options)
+    assert np.array_equal(got[5:], np.choose(expected, [o[5:] for o in options]))
+    assert np.array_equal(NP.choose(expected, [o[5:] for o in options]), got[5:])
+
+
+def test_wrap_without_remainder():
+    x = np.concatenate(
+        [
+            RNG.uniform(-4 * np.pi, 4 * np.pi, 5000),
+            np.pi * np.arange(-9, 10),
+            np.nextafter(np.pi * np.arange(-9, 10), np.inf),
+            np.nextafter(np.pi * np.arange(-9, 10), -np.inf),
+            [0.0, -0.0, 1e-300, 1e6, -1e6, 123456.789],
+        ]
+    )
+    got = NP.wrap(x)
+    assert np.all(got > -np.pi) and np.all(got <= np.pi)
+    old = np.pi - (np.pi - x) % (2.0 * np.pi)
+    # the same angle: equal up to rounding, or π against -π (both in range only for π)
+    assert np.allclose(np.cos(got), np.cos(x), atol=1e-9)
+    assert np.allclose(np.sin(got), np.sin(x), atol=1e-9)
+    assert np.max(np.abs(got - old)[np.abs(old) < 3.1]) <= 1e-9 * np.max(np.abs(x))
+    assert NP.wrap(np.array([np.pi]))[0] == np.pi and NP.wrap(np.array([-np.pi]))[0] == np.pi
+
+
+def test_where_between_integers_is_exact():
+    cond = RNG.random(1000) < 0.5
+    got = NP.where(cond, -1, 1)
+    assert got.dtype == float and np.array_equal(got, np.where(cond, -1.0, 1.0))
+    assert np.array_equal(NP.where(cond, 3, -7), np.where(cond, 3.0, -7.0))
+    x = RNG.normal(size=1000)
+    assert np.array_equal(NP.where(cond, x, 1), np.where(cond, x, 1))  # not two integers
+
+
+def test_canonical_sign_keeps_the_zero_signs():
+    from rotations.quaternion import _canonical
+
+    q = [np.array([0.0, -0.0, -1.0, 2.0]), np.array([-0.0, 0.0, 3.0, -1.0])] * 2
+    got = _canonical(NP, *q)
+    flip = np.array([False, False, True, False])  # a == 0: ties broken on b, c, d
+    for g, x in zip(got, q, strict=True):
+        want = np.where(flip, -x, x)
+        assert np.array_equal(g, want) and np.array_equal(np.signbit(g), np.signbit(want))
+
+
+def test_one_component_for_the_whole_batch_goes_in_as_a_scalar():
+    seen = []
+
+    def kernel(a, b):
+        seen.append((type(a), type(b)))
+        return a * b, a + b
+
+    x = RNG.normal(size=3 * _backend.BLOCK + 5)
+    out = blocked(kernel, [np.float64(2.0), x], 2, True, x.shape)
+    assert np.array_equal(out[0], 2.0 * x) and np.array_equal(out[1], 2.0 + x)
+    assert all(a is np.float64 and b is np.ndarray for a, b in seen)
+
+
+def test_a_single_rotation_against_a_batch_as_scalars_and_as_arrays():
+    q = Quaternion.from_array(RNG.normal(size=4))
+    batch = Quaternion.from_array(RNG.normal(size=(2 * _backend.BLOCK + 3, 4)))
+    v = RNG.normal(size=(2 * _backend.BLOCK + 3, 3))
+    as_batch = Quaternion(*(np.full(batch.shape, x) for x in q.components()))
+    assert np.array_equal((q * batch).to_array(), (as_batch * batch).to_array())
+    assert np.array_equal((batch * q).to_array(), (batch * as_batch).to_array())
+    assert np.array_equal(q.rotate(v), as_batch.rotate(v))
+    t = np.linspace(0, 1, 2 * _backend.BLOCK + 3)
+    p = Quaternion.from_array(RNG.normal(size=4))
+    as_batch_p = Quaternion(*(np.full(t.shape, x) for x in p.components()))
+    assert np.array_equal(
+        rot.slerp(q, p, t).to_array(),
+        rot.slerp(Quaternion(*(np.full(t.shape, x) for x in q.components())), as_batch_p, t)
+        .to_array(),
+    )  # fmt: skip
+
+
+def test_ignore_overflow_restores_the_callers_error_state():
+    before = np.geterr()
+    with np.errstate(invalid="raise", divide="ignore"):
+        with ignore_overflow():
+            assert np.geterr()["over"] == "ignore" and np.geterr()["invalid"] == "raise"
+            big = np.array([1e300]) * 1e300
+        with ignore_overflow(invalid=True):
+            assert np.geterr()["invalid"] == "ignore"
+        assert np.geterr()["over"] == before["over"] and np.geterr()["invalid"] == "raise"
+    assert np.geterr() == before and np.isinf(big[0])
+
+
+def test_product_overflow_is_refused_in_every_block():
+    q = Quaternion.from_array(RNG.normal(size=(3 * _backend.BLOCK, 4)))
+    huge = q.to_array()
+    huge[-1] = [1e300, 1e300, 0, 0]
+    with pytest.raises(ValueError, match="overflows"):
+        _ = Quaternion.from_array(huge) * Quaternion.from_array(huge)
+    # huge but finite components whose sum overflows are not refused
+    big = Quaternion.from_array(np.tile([1.3e154, 0.0, 0.0, 0.0], (10, 1)))
+    p = big * big  # every real part is 1.69e308, their sum is inf
+    assert np.all(np.isfinite(p.a)) and np.all(p.a > 1e308)
