@@ -82,11 +82,6 @@ sphinx:
     html_extra_path: [book/_extra]
     # "2.2 Properties of quaternions", as the notes number their sections
     html_secnumber_suffix: " "
-    # \text{...} in formulas as TeX writes it: "--" an en dash, "\_" an underscore (MathJax's
-    # textmacros package, served with the rest of MathJax by offline_mathjax)
-    mathjax3_config:
-      loader: {load: ["[tex]/textmacros"]}
-      tex: {packages: {"[+]": [textmacros]}}
     numfig: true
     # equations and figures numbered within the numbered page they are on: (2.2.3), Fig. 3.1
     numfig_secnum_depth: 2
