@@ -6,6 +6,7 @@ search page finds things. A screenshot of each page in each mode is kept in
 _build/test-artifacts/site-<mode>/."""
 
 import asyncio
+import collections
 import functools
 import http.server
 import os
@@ -260,7 +261,8 @@ async def _read_site(base, rels) -> tuple[list[str], list[str]]:
         )
         await asyncio.gather(reader(browser), reader(browser))
         await browser.close()
-    return sorted(problems), outside
+    counts = collections.Counter(problems)  # one line per problem, with how often it occurs
+    return [p if n == 1 else f"{p} (x{n})" for p, n in sorted(counts.items())], outside
 
 
 @pytest.mark.book
