@@ -350,3 +350,19 @@ def test_coverage_table_lists_every_public_name():
 def test_every_public_name_is_proved_or_explained():
     missing = [n for n, ids, note in proofs.coverage() if not ids and not note]
     assert missing == []
+
+
+def test_report_with_certificates():
+    pairs = [proofs.certify(i) for i in ("2.2-p1-norm", "2.2-unit-is-rotation")]
+    rep = proofs.Report([r for r, _ in pairs], [s for _, s in pairs])
+    lines = rep._repr_markdown_().splitlines()
+    assert lines[0].replace("\u00ad", "").endswith("| verdict | certificate |")
+    assert lines[2].endswith("| ✔ proven | not needed |")
+    assert lines[3].endswith("| ✔ proven | ✔ re-verified |")
+    assert rep.holds and rep.summary().endswith("; 1 certificate re-verified")
+    assert rep.section("2.2").certificates == [s for _, s in pairs] and not rep.section("1.1")
+    assert rep.details().startswith("| identity | seconds | detail |")
+    bad = proofs.Report([pairs[1][0]], ["FAILED: a step"])
+    assert not bad.holds and "✘ **FAILED: a step**" in bad._repr_markdown_()
+    with pytest.raises(ValueError, match="one certificate status per result"):
+        proofs.Report([pairs[0][0]], [])

@@ -173,13 +173,21 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|")
 
 
+def _status(status: str) -> str:
+    """A certificate status in a table cell (short: the column is narrow)."""
+    if status == "re-verified":
+        return "✔ re-verified"
+    if status in ("none needed", "no proof"):
+        return "not needed" if status == "none needed" else "—"
+    return f"✘ **{_cell(status)}**"
+
+
 class Report(list):
     """A list of :class:`Result` that a notebook shows as a table.
 
-    The table has the columns identity, statement, method and verdict; when
-    ``certificates`` (the statuses of :func:`certify`) are given, the verdict says whether
-    the certificate was re-verified. The time each decision took, and why one failed, are
-    in :meth:`details`.
+    The table has the columns identity, statement, method and verdict, and a column
+    certificate when ``certificates`` (the statuses of :func:`certify`) are given. The time
+    each decision took, and why one failed, are in :meth:`details`.
     """
 
     def __init__(self, results=(), certificates=None):
@@ -203,15 +211,16 @@ class Report(list):
         return text
 
     def _repr_markdown_(self) -> str:
-        lines = ["| identity | statement | method | verdict |", "|---|---|---|---|"]
+        head = "| identity | statement | method | verdict |"
+        if self.certificates is not None:
+            head += " certif\u00adicate |"  # a soft hyphen: the column is narrow on the site
+        lines = [head, "|---" * head.count(" | ") + "|---|"]
         for k, r in enumerate(self):
             verdict = "✔ proven" if r.holds else "✘ **failed**"
-            status = None if self.certificates is None else self.certificates[k]
-            if status == "re-verified":
-                verdict += ", certificate re-verified"
-            elif status not in (None, "none needed", "no proof"):
-                verdict += f", ✘ **certificate {_cell(status)}**"
-            lines.append(f"| `{r.id}` | ${_cell(r.statement)}$ | {r.method} | {verdict} |")
+            row = f"| `{r.id}` | ${_cell(r.statement)}$ | {r.method} | {verdict} |"
+            if self.certificates is not None:
+                row += f" {_status(self.certificates[k])} |"
+            lines.append(row)
         lines.append("\n" + self.summary())
         return "\n".join(lines)
 
