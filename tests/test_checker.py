@@ -313,3 +313,27 @@ def test_registry_keeps_the_order_of_the_notes(monkeypatch):
     sections = [i.section for i in rot.proofs.catalogue()]
     assert sections == sorted(sections, key=rot.proofs.SECTIONS.index)
     assert [i.id for i in rot.proofs.catalogue("1.1")][-1] == "1.1-late"
+
+
+def test_a_certificate_must_be_about_the_claim():
+    cert = certificate(q.inverse(), q.conj(), assuming=[UNIT_Q])
+    residuals = _core._difference(q.inverse(), q.conj())
+    assert _verify.verify(cert, (Goal(residuals, [UNIT_Q]), (), None)) == ""
+    assert _verify.verify(cert, (residuals, [UNIT_Q], None)) == ""  # relations of the identity
+    wrong = _verify.verify(cert, (Goal(residuals[:3], [UNIT_Q]), (), None))
+    assert "residuals are not" in wrong
+    assert "assumptions are not" in _verify.verify(cert, (Goal(residuals, [UNIT_Q, x]), (), None))
+    changed = _verify.verify(cert, (Goal(residuals, [UNIT_Q]), (), {x: 2 * y}))
+    assert "change of variables" in changed
+
+
+def test_certify_builds_the_claim_again(scratch_registry):
+    calls = []
+
+    def build():  # a build that changes between runs: its certificate is not about the claim
+        calls.append(1)
+        return Goal(a ** (2 * len(calls)) - 1, assuming=[a**2 - 1])
+
+    rot.proofs.identity("2.2-moving", "2.2", "s", "groebner")(build)
+    result, status = rot.proofs.certify("2.2-moving")
+    assert result.holds and status == "FAILED: the certificate's residuals are not the identity's"

@@ -120,6 +120,9 @@ def check(id: str) -> Result:
 def certify(id: str) -> tuple[Result, str]:
     """Decide ``id`` and re-check its certificate with :mod:`rotations.proofs._verify`.
 
+    The build runs again, and the certificate must be about what it returns (the same
+    residuals and assumptions) before its cofactors are multiplied out.
+
     Returns the result and the certificate's status: ``"re-verified"``; ``"none needed"``
     for ``expand``, ``cancel`` and ``exact`` (their proof is itself an expansion or an
     exact comparison); else a failure, ``"missing"`` or ``"FAILED: <step>"``.
@@ -134,7 +137,12 @@ def certify(id: str) -> tuple[Result, str]:
         return result, "no proof"
     if result.certificate is None:
         return result, "missing"
-    why = _verify.verify(result.certificate)
+    ident = registry()[id]
+    try:  # the claim, built again: the certificate must be about it
+        claim = (ident.build(), ident.relations, ident.subs)
+    except Exception as exc:
+        return result, f"FAILED: the build does not run again ({type(exc).__name__})"
+    why = _verify.verify(result.certificate, claim)
     return result, ("FAILED: " + why) if why else "re-verified"
 
 

@@ -16,6 +16,9 @@ with ``trig=True``, to tie a residual to its algebraic form: it expands sines an
 cosines of sums and multiples), ``together`` and ``fraction`` (to put a rational
 expression over one denominator), and substitution.
 
+Given the claim itself (what the identity's build returns, run again), the check first
+makes sure that the certificate is about it: the same residuals and the same assumptions.
+
 Why the check proves the claim: substitute the meanings :math:`S = \sin x, \dots` into
 :math:`N = \sum c_i g_i`. Every :math:`g_i` then vanishes where the assumptions hold
 (:math:`\sin^2 x + \cos^2 x = 1` and :math:`\sqrt B^{\,2} = B` everywhere), so :math:`N`
@@ -120,10 +123,56 @@ def _combination(numerator, cofactors, relations) -> bool:
     return total == N
 
 
-def verify(cert: Certificate) -> str:
-    """Re-check a certificate; '' when every step holds, else the first step that fails."""
+def _flat(x, relation: bool = False) -> list:
+    """Expressions, matrices, quaternions (anything with ``components()``) and nested lists,
+    flattened into expressions; a relation ``Eq(x, y)`` is ``x - y``."""
+    if hasattr(x, "components"):
+        return [sp.sympify(c) for c in x.components()]
+    if isinstance(x, sp.MatrixBase):
+        return list(x)
+    if isinstance(x, (list, tuple)):
+        return [e for item in x for e in _flat(item, relation)]
+    if relation and isinstance(x, sp.Equality):
+        return [x.lhs - x.rhs]
+    return [sp.sympify(x)]
+
+
+def _claim(cert: Certificate, claim) -> str:
+    """'' when the certificate is about ``claim = (built, relations, subs)``: what a build
+    returned, with the identity's own relations and change of variables."""
+    built, relations, subs = claim
+    assuming = list(relations) if isinstance(relations, (list, tuple)) else [relations]
+    if hasattr(built, "residuals") and hasattr(built, "assuming"):  # a Goal
+        assuming += list(built.assuming)
+        built = built.residuals
+    residuals, assumed = _flat(built), _flat(assuming, relation=True)
+    if dict(cert.subs) != dict(subs or {}):
+        return "the certificate's change of variables is not the identity's"
+    if len(residuals) != len(cert.entries) or any(
+        r != e.residual and sp.expand(r - e.residual) != 0
+        for r, e in zip(residuals, cert.entries, strict=True)
+    ):
+        return "the certificate's residuals are not the identity's"
+    if len(assumed) != len(cert.assuming) or any(
+        a != b and sp.expand(a - b) != 0 for a, b in zip(assumed, cert.assuming, strict=True)
+    ):
+        return "the certificate's assumptions are not the identity's"
+    return ""
+
+
+def verify(cert: Certificate, claim=None) -> str:
+    """Re-check a certificate; '' when every step holds, else the first step that fails.
+
+    With ``claim = (built, relations, subs)`` (what the identity's build returns, and its
+    relations and change of variables), the certificate must also be about that claim: the
+    same residuals, the same assumptions, nothing left out and nothing added.
+    """
     if cert.method not in ("groebner", "trig"):
         return f"unknown method {cert.method!r}"
+    if claim is not None:
+        why = _claim(cert, claim)
+        if why:
+            return why
     back = dict(cert.names)
     subs = dict(cert.subs)
     if subs and cert.method != "trig":
