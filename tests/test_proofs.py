@@ -270,7 +270,7 @@ def test_cli_verifies_certificates(capsys):
 def test_cli_reports_a_certificate_that_fails(monkeypatch, capsys):
     from rotations.proofs import _verify
 
-    monkeypatch.setattr(_verify, "verify", lambda cert: "a step fails")
+    monkeypatch.setattr(_verify, "verify", lambda cert, claim=None: "a step fails")
     assert main(["--verify-certificates", "--id", "2.2-unit-is-rotation"]) == 1
     captured = capsys.readouterr()
     assert "CERTIFICATE 2.2-unit-is-rotation: FAILED: a step fails" in captured.err
