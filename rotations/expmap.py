@@ -113,7 +113,8 @@ def run(kernel, comps, shape, count, symbolic=False, **branches):
 def _length(xp, x, y, z):
     """|(x, y, z)|, rescaled by a power of two where the squares would leave the float range."""
     f, x, y, z, n2 = _scaled(xp, x, y, z)
-    return xp.sqrt(n2) / f
+    s = xp.sqrt(n2)
+    return s if type(f) is int else s / f  # f is the int 1 unless the squares were rescaled
 
 
 def _exp(xp, a, b, c, d, real=None) -> tuple:
