@@ -115,6 +115,26 @@ def _():
 
 
 @identity(
+    "interp-slerp-short-way",
+    "interp",
+    r"\texttt{slerp} \text{ takes } -\hat q_1 \text{ exactly where } \hat q_0 \cdot \hat q_1 < 0"
+    r"\text{ (the condition of its short-way branch is the dot product)}",
+    "expand",
+    covers=("slerp",),
+)
+def _():
+    q0, q1 = (Quaternion(*sp.symbols(f"a{k} b{k} c{k} d{k}")) for k in "xy")
+    got = kernel_slerp(q0, q1, T, small=False, omega=OMEGA)  # the kernel decides the branch
+    pieces = set().union(*(sp.sympify(x).atoms(sp.Piecewise) for x in got.components()))
+    conditions = {c for pw in pieces for _, c in pw.args if c is not sp.true}
+    if not conditions or not all(isinstance(c, sp.StrictLessThan) and c.rhs == 0
+                                 for c in conditions):  # fmt: skip
+        raise ValueError(f"expected the branch condition 'dot < 0', found {conditions}")
+    dot = q0.normalized().dot(q1.normalized())
+    return [c.lhs - dot for c in conditions]
+
+
+@identity(
     "interp-slerp-small-angle",
     "interp",
     r"\Omega < 10^{-9}:\ \texttt{slerp}(q_0, q_1; t) = "
