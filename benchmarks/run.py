@@ -436,13 +436,14 @@ def difference(kind: str, x, y) -> float:
 # --- timing ----------------------------------------------------------------------------------
 
 
-def _sample(f, x, calls: int, threads: int) -> float:
+def _sample(f, x, calls: int, threads: int) -> tuple[float, float]:
+    """Seconds per call: elapsed, and processor time of the whole process (all threads)."""
     backend.THREADS = threads
     try:
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         for _ in range(calls):
             f(x)
-        return (time.perf_counter() - start) / calls
+        return (time.perf_counter() - start) / calls, (time.process_time() - cpu) / calls
     finally:
         backend.THREADS = DEFAULT_THREADS
 
@@ -451,7 +452,7 @@ def _calls(f, x, threads: int, target: float) -> int:
     """Calls per sample so that one sample lasts about ``target`` seconds."""
     calls = 1
     while True:
-        t = _sample(f, x, calls, threads) * calls
+        t = _sample(f, x, calls, threads)[0] * calls
         if t >= target or calls >= 1 << 16:
             return calls
         calls = min(1 << 16, max(calls * 2, int(calls * target / max(t, 1e-9) * 1.2)))
@@ -470,6 +471,7 @@ class Timed:
     threads: int
     calls: int = 1
     best: float = math.inf
+    best_cpu: float = math.inf
 
 
 def measure(ops: list[Operation], n: int, rounds: int, target: float, floor: bool) -> dict:
@@ -516,10 +518,15 @@ def measure(ops: list[Operation], n: int, rounds: int, target: float, floor: boo
                 # the same neighbour
                 shift = (r * 7) % len(timed)
                 for t in timed[shift:] + timed[:shift]:
-                    t.best = min(t.best, _sample(t.f, t.x, t.calls, t.threads))
+                    wall, cpu = _sample(t.f, t.x, t.calls, t.threads)
+                    t.best, t.best_cpu = min(t.best, wall), min(t.best_cpu, cpu)
         finally:
             gc.enable()
-    return {"times": {(t.op, t.lib): t.best for t in timed}, "checks": checks}
+    return {
+        "times": {(t.op, t.lib): t.best for t in timed},
+        "cpu": {(t.op, t.lib): t.best_cpu for t in timed},
+        "checks": checks,
+    }
 
 
 def peak_memory(o: Operation, n: int) -> tuple[int, int]:
@@ -569,6 +576,13 @@ def rows_of(ops, results, sizes) -> list[dict]:
                 row["floor_s"] = times[(o.name, FLOOR)]
                 row["floor_multiple"] = ours / row["floor_s"]
                 row["floor_multiple_1thread"] = row["ours_1thread_s"] / row["floor_s"]
+            cpu = {lib: t for (name, lib), t in results[n]["cpu"].items() if name == o.name}
+            row["cpu_s"] = cpu  # processor time, which the load of other processes does not inflate
+            peers_cpu = {lib: t for lib, t in cpu.items() if lib in peers}
+            if peers_cpu:
+                fastest = min(peers_cpu, key=peers_cpu.get)
+                row["fastest_peer_cpu"] = fastest
+                row["ratio_fastest_1thread_cpu"] = cpu[OURS_1] / peers_cpu[fastest]
             row["checked_against"] = sorted(lib for (name, lib) in results[n]["checks"]
                                             if name == o.name)  # fmt: skip
             rows.append(row)
@@ -657,14 +671,22 @@ def summary(ops, rows, meta) -> str:
         "",
         "## One thread",
         "",
-        "rotations with one thread (`ROTATIONS_THREADS=1`) / the fastest peer.",
+        "rotations with one thread (`ROTATIONS_THREADS=1`) / the fastest peer, by elapsed "
+        "time, and in brackets by processor time (which other processes on the machine do not "
+        "inflate; every peer computes in one thread).",
         "",
         head + " |",
         "|---|" + "---|" * len(sizes),
     ]
+
+    def both(r):
+        if r is None or "ratio_fastest_1thread" not in r:
+            return "–"
+        peer = SHORT.get(r["fastest_peer"], r["fastest_peer"])
+        return f"{r['ratio_fastest_1thread']:.2f} [{r['ratio_fastest_1thread_cpu']:.2f}] ({peer})"
+
     for o in main_ops:
-        cells = [cell(get.get((o.name, n)), "ratio_fastest_1thread", "fastest_peer")
-                 for n in sizes]  # fmt: skip
+        cells = [both(get.get((o.name, n))) for n in sizes]
         lines.append(f"| {o.name} | " + " | ".join(cells) + " |")
     lines += [
         "",

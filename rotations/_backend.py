@@ -56,6 +56,35 @@ def as_finite(x: Any, name: str) -> np.ndarray:
     return arr
 
 
+_REAL_TYPES = (float, int, np.float64, np.float32, np.int64, np.int32)
+
+
+def finite_floats(x: Any, n: int):
+    """The ``n`` numbers of a flat list, tuple or 1-d array as Python floats, if that is what
+    ``x`` is and they are finite reals; else None (and the caller takes the general path,
+    which names the problem). The fast way in for a single rotation."""
+    if type(x) is np.ndarray:
+        if x.shape != (n,) or x.dtype.kind not in "iuf":
+            return None
+        values = x.tolist()
+    elif type(x) in (list, tuple) and len(x) == n:
+        if not all(type(v) in _REAL_TYPES for v in x):
+            return None
+        values = x
+    else:
+        return None
+    values = [float(v) for v in values]
+    return values if all(map(math.isfinite, values)) else None
+
+
+def finite_float(x: Any):
+    """``x`` as a Python float if it is one finite real number (not a bool); else None."""
+    if type(x) in _REAL_TYPES or type(x) is np.ndarray and x.shape == () and x.dtype.kind in "iuf":
+        x = float(x)
+        return x if math.isfinite(x) else None
+    return None
+
+
 def trailing_shape(arr: np.ndarray, shape: tuple[int, ...], name: str) -> None:
     """Require ``arr.shape`` to end in ``shape``."""
     n = len(shape)
@@ -209,11 +238,16 @@ class PY:
 
 class _Choice:
     """Which of several arrays is the largest, element by element, as 0/1 weights (one 1 per
-    element: the first of equal largest values, as ``np.argmax``)."""
+    element: the first of equal largest values, as ``np.argmax``). A short block keeps the
+    index instead (``np.choose`` is then one call where the weights take several)."""
 
-    __slots__ = ("weights",)
+    __slots__ = ("index", "weights")
 
     def __init__(self, values):
+        self.index = self.weights = None
+        if np.size(values[0]) <= 64:
+            self.index = np.argmax(np.stack(np.broadcast_arrays(*values)), axis=0)
+            return
         largest = values[0]
         for v in values[1:]:
             largest = np.maximum(largest, v)
@@ -284,6 +318,8 @@ class NP:
         (exact: x·1 = x, and the other terms are zeros)."""
         if not isinstance(k, _Choice):
             return np.choose(k, options)
+        if k.weights is None:
+            return np.choose(k.index, options)
         w = k.weights
         total = options[0] * w[0]
         for x, wx in zip(options[1:], w[1:], strict=True):
@@ -431,7 +467,7 @@ class ignore_overflow:  # noqa: N801 - used like np.errstate
             _extobj_contextvar.reset(self.token)
 
 
-def _run_ignoring_overflow(kernel, inputs, invalid: bool = False):
+def run_ignoring_overflow(kernel, inputs, invalid: bool = False):
     """``kernel(*inputs)`` with overflow ignored (the fast form of :class:`ignore_overflow`)."""
     if _extobj_contextvar is None:  # pragma: no cover - numpy 1.26
         with np.errstate(over="ignore", invalid="ignore" if invalid else None):
@@ -457,7 +493,7 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
     n = math.prod(shape)
     block = block or BLOCK
     if 0 < n <= block:  # an overflowing |q|² is rescaled by the kernel
-        values = _run_ignoring_overflow(kernel, inputs, invalid)
+        values = run_ignoring_overflow(kernel, inputs, invalid)
         if soa:
             out = np.empty((count, n))
             for j, v in enumerate(values):
@@ -470,7 +506,7 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
     out = np.empty((count, n)) if soa else np.empty((n, count))
 
     def run(first: int, step: int) -> None:
-        _run_ignoring_overflow(blocks, (first, step), invalid)
+        run_ignoring_overflow(blocks, (first, step), invalid)
 
     sliced = [isinstance(x, np.ndarray) for x in inputs]  # scalars go in whole
 

@@ -16,13 +16,27 @@ agree (``xyx xzx yxy yzy zxz zyz``); each is read extrinsically or intrinsically
 
 from __future__ import annotations
 
+import functools
 import warnings
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._backend import ATOL, NP, PY, SP, as_finite, blocked, flat, is_symbolic, sympy, trailing_shape
+from ._backend import (
+    ATOL,
+    NP,
+    PY,
+    SP,
+    as_finite,
+    blocked,
+    finite_floats,
+    flat,
+    is_symbolic,
+    sympy,
+    trailing_shape,
+)
 from .matrices import _principal
+from .quaternion import Quaternion
 
 __all__ = ["GimbalLockWarning", "SEQUENCES", "euler_to_matrix", "matrix_to_euler"]
 
@@ -38,7 +52,19 @@ class GimbalLockWarning(UserWarning):
     """The middle angle is at a singularity, so the outer two are not unique."""
 
 
+@functools.cache
+def _parse_known(seq: str) -> tuple[str, bool]:
+    return _parse_checked(seq)
+
+
 def _parse(seq: str) -> tuple[str, bool]:
+    """Lowercase axes and whether the sequence is extrinsic; ValueError if malformed."""
+    if type(seq) is str and len(seq) == 3:
+        return _parse_known(seq)  # a valid sequence is checked once, an invalid one raises
+    return _parse_checked(seq)
+
+
+def _parse_checked(seq: str) -> tuple[str, bool]:
     """Lowercase axes and whether the sequence is extrinsic; ValueError if malformed."""
     if not isinstance(seq, str) or len(seq) != 3:
         raise ValueError(f"Euler sequence must be 3 letters such as 'xyz' or 'XYZ', got {seq!r}")
@@ -93,9 +119,12 @@ def euler_to_matrix(angles: ArrayLike, seq: str):
     axes, extrinsic = _parse(seq)
     # the product in the order it is written: R_i(θ₀) R_j(θ₁) R_k(θ₂) intrinsic, and the
     # extrinsic sequence reversed, R_k(θ₂) R_j(θ₁) R_i(θ₀)
-    order = tuple("xyz".index(ax) for ax in axes)
-    if extrinsic:
-        order = order[::-1]
+    order = _order(axes, extrinsic)
+    t = finite_floats(angles, 3)
+    if t is not None:  # one set of angles: Python floats
+        if extrinsic:
+            t.reverse()
+        return np.array(_euler_matrix(PY, order, *t)).reshape(3, 3)
     if is_symbolic(angles):
         t = [sympy().sympify(v) for v in angles]
         if len(t) != 3:
@@ -115,26 +144,63 @@ def euler_to_matrix(angles: ArrayLike, seq: str):
     return blocked(lambda *t: _euler_matrix(NP, order, *t), ins, 9, False, shape, (3, 3))
 
 
-def _const(x, value: int) -> bool:
-    """Whether x is the integer constant ``value`` (a structural 0 or 1 of a principal turn)."""
-    return isinstance(x, int) and x == value
+@functools.cache
+def _order(axes: str, extrinsic: bool) -> tuple[int, int, int]:
+    """The axes (0, 1, 2 for x, y, z) of the product as written, R_i R_j R_k."""
+    order = tuple("xyz".index(ax) for ax in axes)
+    return order[::-1] if extrinsic else order
 
 
-def _product(A, B) -> tuple:
-    """The product of two 3×3 matrices given row by row, skipping the integer constants 0 and 1
-    (a product of principal turns is then as short as its written-out formula)."""
+class _Entry:
+    """Stands for an entry of a principal turn that is not a constant (its value, with its
+    sign, is the turn's at run time): only the places of the constants 0 and 1 are read."""
+
+    def __neg__(self):
+        return self
+
+
+def _pattern(entries) -> tuple:
+    """The integer constants of a 3×3 matrix given row by row, None for the other entries."""
+    return tuple(x if type(x) is int else None for x in entries)
+
+
+def _product_source(pa: tuple, pb: tuple, a: str, b: str) -> tuple[list, tuple]:
+    """The entries of the product of two 3×3 matrices as Python expressions in ``a[k]`` and
+    ``b[k]``, skipping the integer constants 0 and 1 of the patterns ``pa``, ``pb`` (so that
+    a product of principal turns is as short as its written-out formula), and the pattern of
+    the product. Each entry is the sum over k in order, ``((t₀ + t₁) + t₂)``."""
     out = []
     for i in range(3):
         for j in range(3):
             total = 0
             for k in range(3):
-                x, y = A[3 * i + k], B[3 * k + j]
-                if _const(x, 0) or _const(y, 0):
+                x = pa[3 * i + k] if pa[3 * i + k] is not None else f"{a}[{3 * i + k}]"
+                y = pb[3 * k + j] if pb[3 * k + j] is not None else f"{b}[{3 * k + j}]"
+                if x == 0 or y == 0:
                     continue
-                term = y if _const(x, 1) else x if _const(y, 1) else x * y
-                total = term if _const(total, 0) else total + term
+                term = y if x == 1 else x if y == 1 else f"{x} * {y}"
+                total = term if total == 0 else f"({total} + {term})"
             out.append(total)
-    return tuple(out)
+    return out, _pattern(out)
+
+
+@functools.cache
+def _turns_product(order: tuple[int, int, int]):
+    """``f(A, B, C)``: the entries of A B C for three principal turns about ``order``, each
+    given row by row, with the structural zeros and ones skipped.
+
+    The code is written out once per order from the places of the constants in
+    :func:`~rotations.matrices._principal`; the values (signs included) are the turns' own at
+    every call, so that the same function computes floats, arrays and symbols."""
+    i, j, k = order
+    pa, pb, pc = (_pattern(_principal(None, axis, _Entry(), _Entry())) for axis in order)
+    first, pab = _product_source(pa, pb, "A", "B")
+    second, _ = _product_source(pab, pc, "P", "C")
+    lines = ["def product(A, B, C):", "    P = (" + ", ".join(map(str, first)) + ",)",
+             "    return (" + ", ".join(map(str, second)) + ",)"]  # fmt: skip
+    namespace: dict = {}
+    exec("\n".join(lines), namespace)  # noqa: S102 - source made above from indices only
+    return namespace["product"]
 
 
 def _euler_matrix(xp, order, t0, t1, t2) -> tuple:
@@ -143,9 +209,10 @@ def _euler_matrix(xp, order, t0, t1, t2) -> tuple:
     first = _principal(xp, i, *xp.cos_sin(t0))
     second = _principal(xp, j, *xp.cos_sin(t1))
     third = _principal(xp, k, *xp.cos_sin(t2))
-    return _product(_product(first, second), third)
+    return _turns_product(order)(first, second, third)
 
 
+@functools.cache
 def _plan(axes: str, extrinsic: bool) -> tuple[int, int, int, int, int]:
     """Indices for reading angles off ``R = R_i(α) R_j(β) R_t(γ)`` (intrinsic form).
 
@@ -233,8 +300,6 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = ATOL) -> np.ndarray:
     >>> matrix_to_euler(R, "ZYX").round(12)
     array([ 0.1, -0.2,  0.3])
     """
-    from .quaternion import Quaternion
-
     axes, extrinsic = _parse(seq)
     plan = _plan(axes, extrinsic)
     if is_symbolic(R):
@@ -243,9 +308,9 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = ATOL) -> np.ndarray:
             "branch symbols do not decide)"
         )
     q = Quaternion.from_matrix(R, atol)  # validates R
-    if q.shape == ():
+    if type(q.a) is float:
         *angles, locked = _euler_angles(PY, plan, extrinsic, *q.components())
-        out = np.array(angles) + 0.0
+        out = np.array([x + 0.0 for x in angles])
     else:
         locks = []  # one flag per block
 
@@ -257,7 +322,7 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = ATOL) -> np.ndarray:
         comps = [flat(c, q.shape) for c in q.components()]
         out = blocked(kernel, comps, 3, False, q.shape)
         locked = any(locks)
-    if np.any(locked):
+    if locked:
         warnings.warn(
             f"gimbal lock in sequence {seq!r}: the middle angle is singular, so the outer "
             "angles are not unique; the third angle is set to 0",

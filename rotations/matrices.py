@@ -177,12 +177,15 @@ def _as_matrices(R: ArrayLike, name: str = "R") -> np.ndarray:
     return arr
 
 
-def _entries(R: ArrayLike, name: str = "R"):
-    """The nine entries of R (floats, or flat strided views for a batch) and the batch shape.
+def _entries(R: ArrayLike, name: str = "R", rows: bool = False):
+    """The nine entries of R (floats, or flat strided views for a batch) and the batch shape;
+    with ``rows``, for a batch the array ``(N, 9)`` of the matrices row by row instead.
 
     Non-finite entries are not refused here: they make the defects NaN, and
     :func:`_raise_defects` then names them.
     """
+    if type(R) is np.ndarray and R.shape == (3, 3) and R.dtype == np.float64:
+        return R.ravel().tolist(), ()  # one matrix, the common case
     try:
         arr = np.asarray(R)
     except (TypeError, ValueError) as exc:
@@ -195,7 +198,7 @@ def _entries(R: ArrayLike, name: str = "R"):
         return arr.ravel().tolist(), ()
     shape = arr.shape[:-2]
     m = arr.reshape(-1, 9)
-    return [m[:, k] for k in range(9)], shape
+    return (m if rows else [m[:, k] for k in range(9)]), shape
 
 
 def _gram(xp, r11, r12, r13, r21, r22, r23, r31, r32, r33) -> tuple:

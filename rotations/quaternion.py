@@ -27,14 +27,22 @@ from ._backend import (
     assemble,
     blocked,
     evaluate,
+    finite_float,
+    finite_floats,
     flat,
     flat_or_scalar,
     is_symbolic,
+    run_ignoring_overflow,
     sympy,
     trailing_shape,
 )
+from .matrices import _check_atol, _defects, _det, _entries, _gram, _raise_defects
 
 __all__ = ["Quaternion", "slerp"]
+
+# up to this many items a product is computed on the whole components at once (fewer numpy
+# calls than the blockwise path, whose setup costs more than the arithmetic here)
+BLOCK_SMALL = 4096
 
 
 def _hamilton(xp, a1, b1, c1, d1, a2, b2, c2, d2) -> tuple:
@@ -228,13 +236,20 @@ class Quaternion:
         comps = (*self.components(), *other.components())
         if self.symbolic or other.symbolic:
             return Quaternion._new(*_hamilton(SP, *comps), True)
-        if type(self.a) is float and type(other.a) is float or self.shape == other.shape == ():
+        s1, s2 = np.shape(self.a), np.shape(other.a)
+        if s1 == s2 == ():
             prod = _hamilton(PY, *map(float, comps))
             if not all(map(math.isfinite, prod)):
                 _overflowed("q * p")
             return Quaternion._new(*prod, False)
-        # blockwise, one pass over the batch; an overflow (to inf, or inf - inf) is refused
-        shape = np.broadcast_shapes(self.shape, other.shape)
+        # an overflow (to inf, or inf - inf) is refused
+        shape = s1 if s1 == s2 else np.broadcast_shapes(s1, s2)
+        if math.prod(shape) <= BLOCK_SMALL:  # one short block: the kernel on the components
+            prod = run_ignoring_overflow(_hamilton, (NP, *comps), invalid=True)
+            if not all(np.isfinite(v).all() for v in prod):
+                _overflowed("q * p")
+            return Quaternion._new(*prod, False)
+        # blockwise, one pass over the batch
         overflowed = []
 
         def kernel(*x):
@@ -359,6 +374,8 @@ class Quaternion:
 
     def _evaluate(self, kernel, count: int) -> tuple:
         """``kernel`` on the components: floats, symbols, or a batch (one array per entry)."""
+        if type(self.a) is float:  # a single quaternion: Python floats
+            return kernel(PY, *self.components())
         out = evaluate(kernel, self.components(), self.shape, count, symbolic=self.symbolic)
         return tuple(out) if self.symbolic or self.shape == () else tuple(out[:count])
 
@@ -478,7 +495,7 @@ class Quaternion:
         """
         if self.symbolic:
             return assemble(_rows(_matrix_entries(SP, *self.components())), True)
-        if self.shape == ():  # a single quaternion: Python floats, no array overhead
+        if type(self.a) is float or self.shape == ():  # a single one: Python floats
             return np.array(_matrix_entries(PY, *self.components())).reshape(3, 3)
         comps = [flat(x, self.shape) for x in self.components()]
         return blocked(lambda *x: _matrix_entries(NP, *x), comps, 9, False, self.shape, (3, 3))
@@ -504,6 +521,10 @@ class Quaternion:
         >>> Quaternion.from_axis_angle([0, 0, 1], np.pi / 2).rotate([1, 0, 0]).round(12)
         array([0., 1., 0.])
         """
+        if type(self.a) is float:
+            x = finite_floats(v, 3)
+            if x is not None:  # one rotation of one vector: Python floats
+                return np.array(_rotated(PY, *self.components(), *x))
         if self.symbolic or is_symbolic(v):
             x = [sympy().sympify(e) for e in v]
             if len(x) != 3:
@@ -578,6 +599,9 @@ class Quaternion:
         >>> Quaternion.from_axis_angle([0, 0, 2], np.pi)
         Quaternion(6.123233995736766e-17, 0.0, 0.0, 1.0)
         """
+        w, theta = finite_floats(axis, 3), finite_float(angle)
+        if w is not None and theta is not None:  # one turn: Python floats
+            return cls._new(*_from_axis_angle(PY, *w, theta), False)
         if is_symbolic(axis, angle):
             w = _symbolic_vector(axis, "axis")
             return cls._new(*_from_axis_angle(SP, *w, sympy().sympify(angle)), True)
@@ -636,27 +660,29 @@ class Quaternion:
         >>> Quaternion.from_matrix(np.diag([1.0, -1.0, -1.0]))
         Quaternion(0.0, 1.0, 0.0, 0.0)
         """
-        from .matrices import _check_atol, _defects, _entries, _raise_defects
-
         if is_symbolic(R):
             raise ValueError(
                 "from_matrix needs numbers: its branch (the largest diagonal entry of 4 q qᵀ) "
                 "is not decided by symbols; rotations.proofs proves each branch"
             )
         _check_atol(atol)
-        entries, shape = _entries(R)
+        entries, shape = _entries(R, rows=True)
         if shape == ():
             err, det = _defects(PY, *entries)
             _raise_defects(err, det, atol, R)
             return cls._new(*(x + 0.0 for x in _canonical(PY, *_shepperd(PY, *entries))), False)
         stats = []  # per block: worst orthogonality error, least determinant
 
-        def kernel(*r):
-            err, det = _defects(NP, *r)
-            stats.append((np.max(err), np.min(det)))
+        def kernel(m):
+            r = m.T.copy()  # the block's nine entries, each contiguous: read once from memory
+            # max |RᵀR − I| over the block, from the six entries of the library's measure
+            # (the largest and the smallest of each, without a pass for |·|)
+            gram = _gram(NP, *r)
+            err = max(max(g.max(), -g.min()) for g in gram)
+            stats.append((err, _det(NP, *r).min()))
             return [x + 0.0 for x in _canonical(NP, *_shepperd(NP, *r))]
 
-        out = blocked(kernel, entries, 4, True, shape)
+        out = blocked(kernel, [entries], 4, True, shape)
         if stats:
             err, det = np.array(stats).T
             _raise_defects(np.max(err), np.min(det), atol, R)
@@ -826,6 +852,10 @@ def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -
     """
     if not (isinstance(q0, Quaternion) and isinstance(q1, Quaternion)):
         raise TypeError("slerp takes two Quaternion objects")
+    kernel = _slerp if shortest else _slerp_long
+    tt = finite_float(t)
+    if tt is not None and type(q0.a) is float and type(q1.a) is float:  # Python floats
+        return Quaternion._new(*kernel(PY, *q0.components(), *q1.components(), tt), False)
     if q0.symbolic or q1.symbolic or is_symbolic(t):
         raise ValueError(
             "slerp needs numbers: its branches (short way, small angle) are not decided by "
@@ -834,7 +864,6 @@ def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -
     t = as_finite(t, "t")
     comps = (*q0.components(), *q1.components())
     shape = np.broadcast_shapes(q0.shape, q1.shape, t.shape)
-    kernel = _slerp if shortest else _slerp_long
     if shape == ():
         return Quaternion._new(*kernel(PY, *comps, float(t)), False)
     ins = [flat_or_scalar(x, shape) for x in (*comps, t)]
@@ -868,7 +897,13 @@ def _nonzero(n2, what: str) -> None:
 
 
 def _squares(*x):
-    """x₁² + x₂² + …"""
+    """x₁² + x₂² + …, summed left to right."""
+    if len(x) == 4:  # written out for the common cases: the same operations, fewer steps
+        a, b, c, d = x
+        return a * a + b * b + c * c + d * d
+    if len(x) == 3:
+        a, b, c = x
+        return a * a + b * b + c * c
     total = x[0] * x[0]
     for v in x[1:]:
         total = total + v * v

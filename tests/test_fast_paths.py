@@ -90,6 +90,14 @@ def test_choice_by_weights_is_argmax_and_choose(k):
     assert np.array_equal(NP.choose(expected, [o[5:] for o in options]), got[5:])
 
 
+def test_choice_in_a_short_block_is_argmax_and_choose():
+    values = [RNG.integers(-3, 4, 10).astype(float) for _ in range(4)]
+    options = [RNG.normal(size=10) for _ in range(4)]
+    expected = np.argmax(np.stack(values), axis=0)
+    got = NP.choose(NP.argmax(*values), options)
+    assert np.array_equal(got, np.choose(expected, options))
+
+
 def test_wrap_without_remainder():
     x = np.concatenate(
         [
