@@ -28,7 +28,7 @@ Adding an identity to the catalogue
 -----------------------------------
 The decorator :func:`identity` registers a *build*: a function of no arguments that
 returns the residuals, what must be zero, computed with the library's own functions. Its
-section decides where the identity is listed (:data:`SECTIONS`, in the order of the
+section decides where the identity is listed (``SECTIONS``, in the order of the
 notes), its id must start with the section, and ``covers`` names the public functions
 whose code it proves. A ``groebner`` or ``trig`` build that needs relations returns a
 :class:`Goal`; a tuple or list is always a list of residuals. The checks of
@@ -118,7 +118,7 @@ def check(id: str) -> Result:
 
 
 def certify(id: str) -> tuple[Result, str]:
-    """Decide ``id`` and re-check its certificate with :mod:`rotations.proofs._verify`.
+    """Decide ``id`` and re-check its certificate with ``rotations.proofs._verify``.
 
     The build runs again, and the certificate must be about what it returns (the same
     residuals and assumptions) before its cofactors are multiplied out.

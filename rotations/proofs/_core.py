@@ -111,11 +111,11 @@ class Identity:
 
 @dataclass(frozen=True)
 class Result:
-    """The outcome of checking one identity (or one claim of :func:`prove`).
+    """The outcome of checking one identity (or one claim of :func:`~rotations.proofs.prove`).
 
     ``detail`` says why it failed (the residual or remainder that is not zero, or why the
     checker refused); ``certificate`` holds the cofactors of a ``groebner`` or ``trig``
-    proof (see :mod:`rotations.proofs._verify`).
+    proof (see ``rotations.proofs._verify``).
     """
 
     id: str
@@ -165,7 +165,7 @@ def identity(
     id : str
         A unique name that starts with the section, as in ``"2.2-p1-norm"``.
     section : str
-        One of :data:`SECTIONS`.
+        One of ``SECTIONS``.
     statement : str
         The claim, in LaTeX (shown in the tables between dollars).
     method : str
@@ -216,7 +216,7 @@ def identity(
 
 
 def registry() -> dict[str, Identity]:
-    """The registered identities by id, in the order of the notes (see :data:`SECTIONS`)."""
+    """The registered identities by id, in the order of the notes (see ``SECTIONS``)."""
     rank = {s: k for k, s in enumerate(SECTIONS)}
     ordered = sorted(_REGISTRY.values(), key=lambda i: rank.get(i.section, len(rank)))
     return {i.id: i for i in ordered}
