@@ -606,6 +606,48 @@ def _peak(mem, out) -> str:
     return f"{mem / out:.2f}"
 
 
+def targets(main_ops, get, sizes) -> list[str]:
+    """The performance targets, each with the operations that miss it in this run."""
+    out = ["## Targets", "", "| target | met | missed by |", "|---|---|---|"]
+
+    def check(text, n, key, limit, fmt="{:.2f}"):
+        rs = [(o.name, get.get((o.name, n))) for o in main_ops]
+        rs = [(name, r[key]) for name, r in rs if r is not None and key in r]
+        if not rs:
+            return
+        bad = [f"{name} " + fmt.format(v) for name, v in rs if v > limit]
+        out.append(f"| {text} | {'yes' if not bad else 'no'} | {', '.join(bad) or '–'} |")
+
+    big = max(sizes)
+    if big >= 10**6:
+        check(f"N = {big:,}: ≤ 1.0 × the fastest peer", big, "ratio_fastest", 1.0)
+        check(f"N = {big:,}, one thread: ≤ 1.3 × (processor time)", big,
+              "ratio_fastest_1thread_cpu", 1.3)  # fmt: skip
+        rows = [(o, get.get((o, big))) for o in ("product", "quaternion → matrix",
+                                                 "rotate vectors")]  # fmt: skip
+        bad = [f"{o} {r['floor_multiple']:.1f}" for o, r in rows
+               if r and "floor_multiple" in r and r["floor_multiple"] > 4]  # fmt: skip
+        if any(r and "floor_multiple" in r for _, r in rows):
+            out.append("| product, quaternion → matrix, rotate within 4 × the memory floor | "
+                       f"{'yes' if not bad else 'no'} | {', '.join(bad) or '–'} |")  # fmt: skip
+    if 1000 in sizes:
+        check("N = 1,000: ≤ 2.0 × the fastest peer", 1000, "ratio_fastest", 2.0)
+        ratios = [get[(o.name, 1000)]["ratio_fastest"] for o in main_ops]
+        geo = math.exp(sum(map(math.log, ratios)) / len(ratios))
+        out.append(f"| N = 1,000: geometric mean ≤ 1.2 | {'yes' if geo <= 1.2 else 'no'} | "
+                   f"{geo:.2f} |")  # fmt: skip
+    if 10 in sizes:
+        check("N = 10: ≤ 5 × the fastest peer", 10, "ratio_fastest", 5.0)
+    if 1 in sizes:
+        check("N = 1: ≤ 1.0 × the fastest pure-Python/NumPy peer", 1, "ratio_fastest_plain", 1.0)
+        r = get.get(("product", 1))
+        if r:
+            us = r["ours_s"] * 1e6
+            out.append(f"| N = 1: a product ≤ 1 µs | {'yes' if us <= 1 else 'no'} | "
+                       f"{us:.2f} µs |")  # fmt: skip
+    return out
+
+
 def summary(ops, rows, meta) -> str:
     sizes = sorted({r["n"] for r in rows})
     big = sizes[-1]
@@ -645,6 +687,7 @@ def summary(ops, rows, meta) -> str:
         geo = math.exp(sum(map(math.log, ratios)) / len(ratios))
         lines.append(f"\nGeometric mean at N = {n:,}: {geo:.2f}; worst "
                      f"{max(ratios):.2f}.")  # fmt: skip
+    lines += ["", *targets(main_ops, get, sizes)]
     lines += [
         "",
         "## At N = 1, against the pure-Python/NumPy peers",

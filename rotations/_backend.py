@@ -136,7 +136,12 @@ def assemble(rows: list[list[Any]], symbolic: bool):
 # branches takes the branch as an optional keyword; the numeric namespaces decide it, and a
 # proof names it, so that each branch is proved under its own condition.
 
-BLOCK = 8192
+# Items per block, so that a block's arrays and temporaries stay in the processor's L2 cache:
+# BLOCK when threads share a batch (each numpy call then runs long enough without the GIL for
+# two threads to overlap; with shorter blocks they take turns at the GIL instead), the
+# shorter SINGLE_BLOCK when one thread computes it.
+BLOCK = 32768
+SINGLE_BLOCK = 16384
 
 # The default tolerance of every check that a matrix is a rotation (rotations.matrices.ATOL).
 ATOL = 1e-6
@@ -491,7 +496,11 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
     (the kernels rescale, the callers refuse), and so does inf − inf with ``invalid``.
     """
     n = math.prod(shape)
-    block = block or BLOCK
+    if block is None:
+        workers = min(THREADS, n // (2 * BLOCK))
+        block = BLOCK if workers > 1 else SINGLE_BLOCK
+    else:
+        workers = min(THREADS, n // (2 * block))
     if 0 < n <= block:  # an overflowing |q|² is rescaled by the kernel
         values = run_ignoring_overflow(kernel, inputs, invalid)
         if soa:
@@ -525,7 +534,6 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
                     part[j] = v
                 out[start:stop] = part.T
 
-    workers = min(THREADS, n // (2 * block))
     if workers > 1:
         for job in [_pool().submit(run, k, workers) for k in range(workers)]:
             job.result()

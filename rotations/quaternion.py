@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike
 
 from ._backend import (
     ATOL,
+    BLOCK,
     NP,
     PY,
     SP,
@@ -263,7 +264,8 @@ class Quaternion:
             return prod
 
         ins = [flat_or_scalar(c, shape) for c in comps]
-        out = blocked(kernel, ins, 4, True, shape, invalid=True)
+        # a light kernel: long blocks, so that two threads overlap more than they wait
+        out = blocked(kernel, ins, 4, True, shape, block=2 * BLOCK, invalid=True)
         if overflowed:
             _overflowed("q * p")
         return Quaternion._new(out[0], out[1], out[2], out[3], False)
