@@ -23,7 +23,8 @@ from ._backend import (
     sympy,
     trailing_shape,
 )
-from .quaternion import Quaternion, _rows, _scaled, _symbolic_vector
+from .matrices import _check_atol, _entries
+from .quaternion import Quaternion, _axis_angle, _from_matrices, _rows, _scaled, _symbolic_vector
 
 __all__ = ["axis_angle_to_matrix", "matrix_to_axis_angle"]
 
@@ -122,4 +123,10 @@ def matrix_to_axis_angle(R: ArrayLike, atol: float = ATOL):
             "matrix_to_axis_angle needs numbers (it goes through Quaternion.from_matrix, "
             "whose branch symbols do not decide)"
         )
-    return Quaternion.from_matrix(R, atol).to_axis_angle()
+    _check_atol(atol)
+    entries, shape = _entries(R, rows=True)
+    if shape == ():
+        return Quaternion.from_matrix(R, atol).to_axis_angle()
+    # one pass: each block's matrices to quaternions (validated) to axes and angles
+    out = _from_matrices(entries, shape, atol, R, lambda *q: _axis_angle(NP, *q), 4, False)
+    return out[..., :3] + 0.0, np.ascontiguousarray(out[..., 3])

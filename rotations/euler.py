@@ -35,8 +35,8 @@ from ._backend import (
     sympy,
     trailing_shape,
 )
-from .matrices import _principal
-from .quaternion import Quaternion
+from .matrices import _check_atol, _entries, _principal
+from .quaternion import Quaternion, _from_matrices
 
 __all__ = ["GimbalLockWarning", "SEQUENCES", "euler_to_matrix", "matrix_to_euler"]
 
@@ -307,20 +307,21 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = ATOL) -> np.ndarray:
             "matrix_to_euler needs numbers (it goes through Quaternion.from_matrix, whose "
             "branch symbols do not decide)"
         )
-    q = Quaternion.from_matrix(R, atol)  # validates R
-    if type(q.a) is float:
+    _check_atol(atol)
+    entries, shape = _entries(R, rows=True)
+    if shape == ():
+        q = Quaternion.from_matrix(R, atol)  # validates R
         *angles, locked = _euler_angles(PY, plan, extrinsic, *q.components())
         out = np.array([x + 0.0 for x in angles])
-    else:
+    else:  # one pass: each block's matrices to quaternions (validated) to angles
         locks = []  # one flag per block
 
-        def kernel(*c):
+        def angles_of(*c):
             *angles, lock = _euler_angles(NP, plan, extrinsic, *c)
             locks.append(bool(np.any(lock)))
             return [x + 0.0 for x in angles]
 
-        comps = [flat(c, q.shape) for c in q.components()]
-        out = blocked(kernel, comps, 3, False, q.shape)
+        out = _from_matrices(entries, shape, atol, R, angles_of, 3, False)
         locked = any(locks)
     if locked:
         warnings.warn(

@@ -673,21 +673,7 @@ class Quaternion:
             err, det = _defects(PY, *entries)
             _raise_defects(err, det, atol, R)
             return cls._new(*(x + 0.0 for x in _canonical(PY, *_shepperd(PY, *entries))), False)
-        stats = []  # per block: worst orthogonality error, least determinant
-
-        def kernel(m):
-            r = m.T.copy()  # the block's nine entries, each contiguous: read once from memory
-            # max |RᵀR − I| over the block, from the six entries of the library's measure
-            # (the largest and the smallest of each, without a pass for |·|)
-            gram = _gram(NP, *r)
-            err = max(max(g.max(), -g.min()) for g in gram)
-            stats.append((err, _det(NP, *r).min()))
-            return [x + 0.0 for x in _canonical(NP, *_shepperd(NP, *r))]
-
-        out = blocked(kernel, [entries], 4, True, shape)
-        if stats:
-            err, det = np.array(stats).T
-            _raise_defects(np.max(err), np.min(det), atol, R)
+        out = _from_matrices(entries, shape, atol, R)
         return cls._new(out[0], out[1], out[2], out[3], False)
 
     # --- the exponential map: thin methods over rotations.expmap and rotations.many -----
@@ -871,6 +857,31 @@ def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -
     ins = [flat_or_scalar(x, shape) for x in (*comps, t)]
     out = blocked(lambda *x: kernel(NP, *x), ins, 4, True, shape)
     return Quaternion._new(out[0], out[1], out[2], out[3], False)
+
+
+def _from_matrices(entries, shape, atol, R, then=None, count=4, soa=True):
+    """The unit quaternions of a batch of matrices, given row by row as ``entries`` (N, 9),
+    checked as :meth:`Quaternion.from_matrix` checks them (the ValueError comes after the
+    batch). With ``then``, ``then(a, b, c, d)`` of each block's quaternions instead, ``count``
+    entries (laid out as :func:`blocked` does with ``soa``): a conversion through the
+    quaternion is then one pass over the matrices, with no batch of quaternions in between."""
+    stats = []  # per block: worst orthogonality error, least determinant
+
+    def kernel(m):
+        r = m.T.copy()  # the block's nine entries, each contiguous: read once from memory
+        # max |RᵀR − I| over the block, from the six entries of the library's measure
+        # (the largest and the smallest of each, without a pass for |·|)
+        gram = _gram(NP, *r)
+        err = max(max(g.max(), -g.min()) for g in gram)
+        stats.append((err, _det(NP, *r).min()))
+        q = [x + 0.0 for x in _canonical(NP, *_shepperd(NP, *r))]
+        return q if then is None else then(*q)
+
+    out = blocked(kernel, [entries], count, soa, shape)
+    if stats:
+        err, det = np.array(stats).T
+        _raise_defects(np.max(err), np.min(det), atol, R)
+    return out
 
 
 def _symbolic_vector(v, name: str) -> list:
