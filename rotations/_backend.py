@@ -508,9 +508,15 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
             for j, v in enumerate(values):
                 out[j] = v
             return out.reshape((count, *shape))
-        out = np.empty((n, count))
-        for j, v in enumerate(values):
-            out[:, j] = v
+        if n <= 2048 and count >= 9:  # matrices: contiguous rows, one transposing copy
+            rows = np.empty((count, n))
+            for j, v in enumerate(values):
+                rows[j] = v
+            out = rows.T.copy()
+        else:
+            out = np.empty((n, count))
+            for j, v in enumerate(values):
+                out[:, j] = v
         return out.reshape((*shape, *(trailing or (count,))))
     out = np.empty((count, n)) if soa else np.empty((n, count))
 
