@@ -50,7 +50,7 @@ class Entry:
 
 @dataclass(frozen=True)
 class Certificate:
-    """Everything needed to re-check a ``groebner`` or ``trig`` proof by expansion.
+    r"""Everything needed to re-check a ``groebner`` or ``trig`` proof by expansion.
 
     Attributes
     ----------
