@@ -656,9 +656,11 @@ def summary(ops, rows, meta) -> str:
     lines = [
         f"Measured {meta['date']} on {meta['machine']}, Python {meta['python']}, numpy "
         f"{meta['numpy']}, {meta['threads']} threads by default; load average "
-        f"{meta['load_before']} before and {meta['load_after']} after the run (the machine "
-        "was shared, so absolute times are inflated; the timings are interleaved and the "
-        f"best of {meta['rounds']} rounds is kept, so the ratios are what to read).",
+        f"{meta['load_before']} before and {meta['load_after']} after the run (1, 5 and 15 "
+        "minutes; on a machine shared with other work absolute times are inflated, so the "
+        "timings are interleaved and the best of "
+        f"{meta['rounds']} rounds ({meta.get('big_rounds', meta['rounds'])} at N ≥ 100,000) "
+        "is kept: the ratios are what to read).",
         "",
         "Peers: " + ", ".join(f"{k} {v}" for k, v in meta["peers"].items()) + ".",
         "",
@@ -775,7 +777,8 @@ def summary(ops, rows, meta) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", default="1,10,1000,1000000")
-    parser.add_argument("--rounds", type=int, default=9, help="timings per case (best kept)")
+    parser.add_argument("--rounds", type=int, default=15, help="timings per case (best kept)")
+    parser.add_argument("--big-rounds", type=int, default=7, help="rounds at N >= 100000")
     parser.add_argument("--target", type=float, default=0.004, help="seconds per timing")
     parser.add_argument("--only", default="", help="comma-separated operations")
     parser.add_argument("--quick", action="store_true", help="3 rounds, shorter timings")
@@ -801,7 +804,8 @@ def main() -> None:
     results = {}
     for n in sizes:
         print(f"N = {n:,} ...", flush=True)
-        results[n] = measure(ops, n, args.rounds, args.target, floor=n == max(sizes) and n > 1)
+        rounds = args.big_rounds if n >= 100_000 else args.rounds
+        results[n] = measure(ops, n, rounds, args.target, floor=n == max(sizes) and n > 1)
     if MISMATCHES:
         raise SystemExit("\n".join(MISMATCHES))
     rows = rows_of(ops, results, sizes)
@@ -818,6 +822,7 @@ def main() -> None:
         "peers": {name: version(name) for name, m in MODULES.items() if m is not None},
         "threads": DEFAULT_THREADS,
         "rounds": args.rounds,
+        "big_rounds": args.big_rounds,
         "load_before": " ".join(f"{x:.1f}" for x in load_before),
         "load_after": " ".join(f"{x:.1f}" for x in os.getloadavg()),
         "openblas_coretype": os.environ.get("OPENBLAS_CORETYPE", ""),
