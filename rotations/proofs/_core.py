@@ -169,7 +169,7 @@ def identity(
     statement : str
         The claim, in LaTeX (shown in the tables between dollars).
     method : str
-        One of :data:`METHODS`.
+        One of ``METHODS``.
     relations : expressions or ``Eq``, optional
         For ``groebner`` and ``trig``: what the claim assumes, each "= 0".
     subs : dict, optional
@@ -624,7 +624,7 @@ def prove(lhs, rhs=0, *, assuming=(), method: str | None = None, statement: str 
     r"""Prove ``lhs = rhs`` (wherever the relations ``assuming`` hold), or say why not.
 
     The claim is decided by the procedures of the catalogue, with its refusals (see
-    :mod:`rotations.proofs._core`): no numeric evaluation is used, and a claim the checker
+    ``rotations.proofs._core``): no numeric evaluation is used, and a claim the checker
     cannot put in the form of its method fails with the reason.
 
     Parameters
