@@ -191,3 +191,60 @@ def test_product_overflow_is_refused_in_every_block():
     big = Quaternion.from_array(np.tile([1.3e154, 0.0, 0.0, 0.0], (10, 1)))
     p = big * big  # every real part is 1.69e308, their sum is inf
     assert np.all(np.isfinite(p.a)) and np.all(p.a > 1e308)
+
+
+def test_single_inputs_take_the_float_path_or_the_general_one():
+    from rotations._backend import finite_float, finite_floats
+
+    assert finite_floats([1, 2.5, np.float64(3)], 3) == [1.0, 2.5, 3.0]
+    assert finite_floats(np.array([1, 2, 3]), 3) == [1.0, 2.0, 3.0]
+    for bad in ([1.0, 2.0], [1.0, np.nan, 0.0], [True, 0.0, 1.0], "abc", np.zeros((1, 3)),
+                np.array([1 + 2j, 0, 0]), [1.0, "x", 2.0]):  # fmt: skip
+        assert finite_floats(bad, 3) is None
+    assert finite_float(0.5) == 0.5 and finite_float(np.float64(2)) == 2.0
+    assert finite_float(np.array(3.0)) == 3.0
+    assert finite_float(np.inf) is None and finite_float(True) is None
+    # the general path then names the problem
+    with pytest.raises(ValueError, match="NaN or inf"):
+        rot.euler_to_matrix([0.0, np.nan, 0.0], "xyz")
+    with pytest.raises(ValueError, match="shape"):
+        rot.axis_angle_to_matrix([1.0, 0.0], 0.3)
+    with pytest.raises(ValueError, match="NaN or inf"):
+        Quaternion.from_axis_angle([1.0, 0.0, 0.0], np.inf)
+    # and lists, tuples and arrays give the same matrix
+    a = [0.1, -0.2, 0.3]
+    assert np.array_equal(rot.euler_to_matrix(a, "ZYX"), rot.euler_to_matrix(np.array(a), "ZYX"))
+    assert np.array_equal(rot.euler_to_matrix(tuple(a), "zyx"), rot.euler_to_matrix(a, "zyx"))
+
+
+def _reference_product(A, B):
+    """The matrix product skipping the integer constants 0 and 1, written as loops."""
+    out = []
+    for i in range(3):
+        for j in range(3):
+            total = 0
+            for k in range(3):
+                x, y = A[3 * i + k], B[3 * k + j]
+                if type(x) is int and x == 0 or type(y) is int and y == 0:
+                    continue
+                term = y if type(x) is int and x == 1 else x if type(y) is int and y == 1 else x * y
+                total = term if type(total) is int and total == 0 else total + term
+            out.append(total)
+    return tuple(out)
+
+
+@pytest.mark.parametrize("seq", rot.SEQUENCES)
+def test_written_out_product_of_turns_is_the_loop(seq):
+    from rotations.euler import _euler_matrix, _order
+    from rotations.matrices import _principal
+
+    angles = RNG.uniform(-3, 3, size=3)
+    for extrinsic in (True, False):
+        order = _order(seq, extrinsic)
+        turns = [
+            _principal(PY, axis, math.cos(t), math.sin(t))
+            for axis, t in zip(order, angles, strict=True)
+        ]
+        want = _reference_product(_reference_product(turns[0], turns[1]), turns[2])
+        got = _euler_matrix(PY, order, *angles)
+        assert got == want  # the same operations in the same order: the same bits
