@@ -1,14 +1,22 @@
 """The book: it builds with warnings as errors, a raising cell fails the build, every chapter
 runs as a notebook in a fresh kernel, and the chapters keep the house rules."""
 
+import asyncio
 import re
 import shutil
 import sys
+import time
 from pathlib import Path
+from queue import Empty
 
+import nbformat
 import pytest
 import yaml
 from conftest import ROOT, build_book
+from jupyter_client.channels import AsyncZMQSocketChannel
+
+sys.path.insert(0, str(ROOT / "book" / "_ext"))
+from kernel_client import CLIENT_OPTIONS, SLICE, SlicedChannel, SlicedKernelClient  # noqa: E402
 
 import rotations
 from rotations import plot, proofs
@@ -99,9 +107,49 @@ def test_chapter_runs_as_a_notebook(chapter, tmp_path):
     if not any(c.cell_type == "code" for c in nb.cells):
         pytest.skip("no code")
     client = nbclient.NotebookClient(
-        nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
-    )
+        nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}},
+        **CLIENT_OPTIONS,
+    )  # fmt: skip
     client.execute()
+
+
+@pytest.mark.book
+def test_notebooks_run_with_the_sliced_kernel_client():
+    nbclient = pytest.importorskip("nbclient")
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1 + 1")])
+    client = nbclient.NotebookClient(nb, timeout=60, kernel_name="python3", **CLIENT_OPTIONS)
+    with client.setup_kernel():
+        assert isinstance(client.kc, SlicedKernelClient)
+        assert isinstance(client.kc.shell_channel, SlicedChannel)
+        assert isinstance(client.kc.iopub_channel, SlicedChannel)
+        client.execute_cell(nb.cells[0], 0)
+    assert nb.cells[0].outputs[0]["data"]["text/plain"] == "2"
+
+
+def test_a_sliced_wait_reads_a_message_within_a_slice_and_keeps_its_timeout(monkeypatch):
+    """Each slice that times out polls again; the message is read at the next slice, and a
+    wait with no message still gives up at its own timeout, not at the slice's."""
+    calls = []
+
+    async def poll(self, timeout=None):
+        calls.append(timeout)
+        if len(calls) < 4 or self.silent:
+            await asyncio.sleep(timeout)
+            raise Empty
+        return {"msg": "reply"}
+
+    monkeypatch.setattr(AsyncZMQSocketChannel, "get_msg", poll)
+    channel = SlicedChannel.__new__(SlicedChannel)
+    channel.silent = False
+    assert asyncio.run(channel.get_msg(timeout=30)) == {"msg": "reply"}
+    assert calls == [SLICE] * 4
+    calls.clear()
+    channel.silent = True
+    start = time.monotonic()
+    with pytest.raises(Empty):
+        asyncio.run(channel.get_msg(timeout=0.5))
+    assert 0.5 <= time.monotonic() - start < 0.5 + SLICE
+    assert max(calls) <= SLICE and len(calls) >= 3
 
 
 def test_every_chapter_is_in_the_toc():

@@ -5,6 +5,9 @@ all cores, every chapter whose cached outputs are out of date, with jupyter-cach
 reader (the one MyST-NB uses), so the build finds each chapter in its cache. A chapter that
 fails here is not cached: the build executes it again and fails there, with its usual report.
 
+Each chapter runs with the kernel client of kernel_client.py, whose waits cannot oversleep a
+reply that has arrived.
+
 Usage: python book/_ext/preexecute.py [CACHE_DIR]   (default: _build/.jupyter_cache)
 """
 
@@ -15,10 +18,32 @@ from pathlib import Path
 
 import yaml
 from jupyter_cache import get_cache
-from jupyter_cache.executors import load_executor
+from jupyter_cache.executors.basic import ExecutionWorkerLocalMProc, JupyterExecutorLocalMproc
+from jupyter_cache.executors.utils import single_nb_execution
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from kernel_client import CLIENT_OPTIONS  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 READER = {"type": "plugin", "name": "myst_nb_md"}
+
+
+class _Worker(ExecutionWorkerLocalMProc):
+    """jupyter-cache's parallel worker (in the notebook's folder), with the sliced client."""
+
+    @staticmethod
+    def execute(project_nb, data):
+        return single_nb_execution(
+            project_nb.nb,
+            cwd=str(Path(project_nb.uri).parent),
+            timeout=data.timeout,
+            allow_errors=data.allow_errors,
+            **CLIENT_OPTIONS,
+        )
+
+
+class _Executor(JupyterExecutorLocalMproc):
+    _EXECUTION_WORKER = _Worker
 
 
 def toc_files(toc: dict) -> list[str]:
@@ -46,7 +71,7 @@ def main(cache_dir: str) -> int:
     cache = get_cache(cache_dir)
     for path in chapters():
         cache.add_nb_to_project(str(path), read_data=READER)
-    result = load_executor("local-parallel", cache).run_and_cache(timeout=timeout)
+    result = _Executor(cache).run_and_cache(timeout=timeout)
     failed = len(result.errored) + len(result.excepted)
     print(f"pre-executed {len(result.succeeded)} chapters in parallel; {failed} left to the build")
     return 0
