@@ -48,5 +48,11 @@ class SlicedKernelClient(AsyncKernelClient):
     control_channel_class = Type(SlicedChannel)  # type: ignore[assignment]
 
 
-# nbclient hands its config to the kernel manager it creates, which makes the client
-CLIENT_OPTIONS = {"config": Config({"AsyncKernelManager": {"client_factory": SlicedKernelClient}})}
+# nbclient hands its config to the kernel manager it creates, which makes the client. After a
+# cell's reply nbclient waits only iopub_timeout (4 s by default) for the rest of its outputs
+# and then drops them with a log line; here a late output is waited for, and then an error.
+CLIENT_OPTIONS = {
+    "config": Config({"AsyncKernelManager": {"client_factory": SlicedKernelClient}}),
+    "iopub_timeout": 60,
+    "raise_on_iopub_timeout": True,
+}
