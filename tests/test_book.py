@@ -5,7 +5,6 @@ import asyncio
 import re
 import shutil
 import sys
-import time
 from pathlib import Path
 from queue import Empty
 
@@ -16,6 +15,7 @@ from conftest import ROOT, build_book
 from jupyter_client.channels import AsyncZMQSocketChannel
 
 sys.path.insert(0, str(ROOT / "book" / "_ext"))
+import kernel_client  # noqa: E402
 from kernel_client import CLIENT_OPTIONS, SLICE, SlicedChannel, SlicedKernelClient  # noqa: E402
 
 import rotations
@@ -127,29 +127,35 @@ def test_notebooks_run_with_the_sliced_kernel_client():
 
 
 def test_a_sliced_wait_reads_a_message_within_a_slice_and_keeps_its_timeout(monkeypatch):
-    """Each slice that times out polls again; the message is read at the next slice, and a
-    wait with no message still gives up at its own timeout, not at the slice's."""
-    calls = []
+    """Each slice that times out polls again, so a message is read at the slice after it
+    arrives; a wait with no message still gives up at its own timeout, not at the slice's.
+    The clock is a fake that each poll advances by its timeout: nothing here waits."""
+    clock, calls = [100.0], []
 
     async def poll(self, timeout=None):
         calls.append(timeout)
-        if len(calls) < 4 or self.silent:
-            await asyncio.sleep(timeout)
+        assert len(calls) < 100, "the wait never gives up"
+        clock[0] += timeout
+        if clock[0] < self.arrives:
             raise Empty
         return {"msg": "reply"}
 
     monkeypatch.setattr(AsyncZMQSocketChannel, "get_msg", poll)
+    monkeypatch.setattr(kernel_client, "monotonic", lambda: clock[0])
     channel = SlicedChannel.__new__(SlicedChannel)
-    channel.silent = False
-    assert asyncio.run(channel.get_msg(timeout=30)) == {"msg": "reply"}
-    assert calls == [SLICE] * 4
+    # a reply that arrives 0.7 s into a 30 s wait, and into a wait with no timeout (iopub)
+    for timeout in (30, None):
+        clock[0], channel.arrives = 100.0, 100.7
+        calls.clear()
+        assert asyncio.run(channel.get_msg(timeout=timeout)) == {"msg": "reply"}
+        assert calls == [SLICE] * 4
+    # no reply: Empty at the wait's own 0.5 s, the last slice cut to what is left
+    clock[0], channel.arrives = 100.0, float("inf")
     calls.clear()
-    channel.silent = True
-    start = time.monotonic()
     with pytest.raises(Empty):
         asyncio.run(channel.get_msg(timeout=0.5))
-    assert 0.5 <= time.monotonic() - start < 0.5 + SLICE
-    assert max(calls) <= SLICE and len(calls) >= 3
+    assert calls == pytest.approx([SLICE, SLICE, 0.5 - 2 * SLICE])
+    assert clock[0] == pytest.approx(100.5)
 
 
 def test_every_chapter_is_in_the_toc():
