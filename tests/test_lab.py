@@ -47,6 +47,15 @@ def _get(url: str) -> int:
         return 0
 
 
+def _server_info(path: Path) -> dict | None:
+    """The server's info file, or None while it is being written (it is truncated, then
+    filled: a read in between finds it empty or cut short)."""
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
     """``jupyter lab`` on 127.0.0.1, a port the system picks, a token; stopped at the end."""
@@ -98,7 +107,8 @@ def lab(tmp_path_factory):
         # the server writes its port into the runtime folder once it listens
         deadline, base = time.monotonic() + 180, None
         while time.monotonic() < deadline and server.poll() is None:
-            info = [json.loads(p.read_text()) for p in runtime.glob("jpserver-*.json")]
+            info = [_server_info(p) for p in runtime.glob("jpserver-*.json")]
+            info = [i for i in info if i]
             if info and info[0].get("port"):
                 base = f"http://127.0.0.1:{info[0]['port']}"
                 if _get(f"{base}/api/status?token={TOKEN}") == 200:
