@@ -214,6 +214,7 @@ async def _read_page(page, base, rel) -> list[str]:
     await page.evaluate(_OPEN_ALL)
     for mode in ("phone-dark", "desktop-light"):
         await _set_mode(page, mode)
+        await page.evaluate(_FONTS)  # a face first used inside an opened dropdown
         found = await page.evaluate(
             _LAYOUT, [MODES[mode]["width"], mode == "desktop-light", mode == "phone-dark"]
         )
@@ -237,6 +238,8 @@ async def _read_site(base, rels) -> tuple[list[str], list[str]]:
 
     async def reader(browser):
         context = await browser.new_context()
+        # two pages at once on two loaded cores: long pages take long to load and capture
+        context.set_default_timeout(180_000)
         context.on("request", note)
         page = await context.new_page()
         errors = []
@@ -245,6 +248,8 @@ async def _read_site(base, rels) -> tuple[list[str], list[str]]:
         while queue:
             rel = queue.pop(0)
             found = await _read_page(page, base, rel)
+            # leave the page first: an error it raises late is its own, not the next page's
+            await page.goto("about:blank")
             found += [f"console error: {e}" for e in errors]
             errors.clear()
             problems.extend(f"{rel}: {p}" for p in found)
@@ -288,6 +293,7 @@ def test_every_page_in_a_real_browser(chromium, server):
 def test_search_page_finds_quaternions(browser, server):
     base, _ = server
     page = browser.new_page()
+    page.set_default_timeout(180_000)
     page.goto(f"{base}/search.html?q=quaternion", wait_until="load")
     # Sphinx adds one hit every few milliseconds and writes the summary line last
     page.wait_for_function(
