@@ -231,6 +231,16 @@ def _collect(pid: int, r: int, status: int) -> tuple[str, str]:
     return {0: "survived", 1: "killed", 3: "killed"}.get(os.WEXITSTATUS(status), "crashed"), text
 
 
+def _wait_any(running: dict) -> tuple[int, int]:
+    """The first of our children to end (os.wait would also reap a child not ours)."""
+    while True:
+        for pid in running:
+            done, status = os.waitpid(pid, os.WNOHANG)
+            if done:
+                return done, status
+        time.sleep(0.01)
+
+
 def run_all(jobs: list) -> list:
     """Run the ``(work, timeout)`` pairs of ``jobs`` in children, :data:`WORKERS` at a time."""
     results: list = [None] * len(jobs)
@@ -241,7 +251,7 @@ def run_all(jobs: list) -> list:
             k = todo.pop(0)
             pid, r = _fork(*jobs[k])
             running[pid] = (k, r)
-        pid, status = os.wait()
+        pid, status = _wait_any(running)
         k, r = running.pop(pid)
         results[k] = _collect(pid, r, status)
     return results
@@ -320,6 +330,8 @@ def run_mutation_test() -> tuple[list[Outcome], dict]:
             outcomes[n] = Outcome(m, "unexecuted", "no identity runs this kernel")
             continue
         budget = TIMEOUT + SLOWDOWN * sum(seconds[i] for i in ids)
+        if m.key in EQUIVALENT:  # expected to run every identity to the end: a load spike
+            budget *= 10  # must not stop it and count it caught
         jobs.append((mutant_job(m, ids), int(budget) + 1))
         where.append(n)
     for n, (status, text) in zip(where, run_all(jobs), strict=True):
