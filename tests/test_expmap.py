@@ -296,10 +296,12 @@ def test_same_kernels_on_symbols_and_numbers():
 def test_large_batches_are_blocked(monkeypatch):
     from rotations import _backend
 
-    n = 2 * _backend.BLOCK + 17
+    # two workers get at least two blocks each (a batch of fewer than 4 blocks is not shared)
+    n = 4 * _backend.BLOCK + 17
     rng = np.random.default_rng(SEED)
     v = rng.normal(size=(n, 3))
     v[n - 3] = 0.0  # a zero vector deep in the last block
+    monkeypatch.setattr(_backend, "THREADS", 2)  # whatever the machine's cores
     q = Quaternion.from_rotvec(v)
     assert np.array_equal(q.to_array()[n - 3], [1, 0, 0, 0])
     monkeypatch.setattr(_backend, "THREADS", 1)

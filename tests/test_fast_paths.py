@@ -19,7 +19,8 @@ import rotations as rot
 from rotations import Quaternion, _backend
 from rotations._backend import NP, PY, blocked, ignore_overflow
 
-RNG = np.random.default_rng(20261215)
+SEED = 20261215
+RNG = np.random.default_rng(SEED)  # the module's constants only; each test seeds its own
 
 # angles where a half-angle tangent could lose digits: near 0, ±π/2 (the cosine cancels),
 # ±π (the tangent is huge), odd multiples of π, large and tiny angles, subnormals
@@ -57,7 +58,8 @@ def test_cos_sin_from_one_tangent():
 
 
 def test_cos_sin_small_angles_keep_every_digit():
-    x = np.concatenate([RNG.uniform(-1e-8, 1e-8, 500), [1e-300, -1e-200, 2.0**-1000]])
+    rng = np.random.default_rng(SEED)
+    x = np.concatenate([rng.uniform(-1e-8, 1e-8, 500), [1e-300, -1e-200, 2.0**-1000]])
     cos, sin = NP.cos_sin(x)
     assert np.array_equal(sin, np.sin(x)) and np.array_equal(cos, np.cos(x))
 
@@ -75,7 +77,8 @@ def test_cos_sin_of_a_scalar_and_of_symbols():
 
 @pytest.mark.parametrize("k", [2, 3, 4])
 def test_choice_by_weights_is_argmax_and_choose(k):
-    values = [RNG.integers(-3, 4, 1000).astype(float) for _ in range(k)]  # many ties
+    rng = np.random.default_rng(SEED)
+    values = [rng.integers(-3, 4, 1000).astype(float) for _ in range(k)]  # many ties
     values[0][:5] = np.nan  # NaN is never the largest and is chosen by neither
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -84,24 +87,26 @@ def test_choice_by_weights_is_argmax_and_choose(k):
     assert np.all(weights.sum(axis=0) == 1) and set(np.unique(weights)) <= {0.0, 1.0}
     expected = np.argmax(np.stack(values)[:, 5:], axis=0)
     assert np.array_equal(np.argmax(weights[:, 5:], axis=0), expected)
-    options = [RNG.normal(size=1000) for _ in range(k)]
+    options = [rng.normal(size=1000) for _ in range(k)]
     got = NP.choose(choice, options)
     assert np.array_equal(got[5:], np.choose(expected, [o[5:] for o in options]))
     assert np.array_equal(NP.choose(expected, [o[5:] for o in options]), got[5:])
 
 
 def test_choice_in_a_short_block_is_argmax_and_choose():
-    values = [RNG.integers(-3, 4, 10).astype(float) for _ in range(4)]
-    options = [RNG.normal(size=10) for _ in range(4)]
+    rng = np.random.default_rng(SEED)
+    values = [rng.integers(-3, 4, 10).astype(float) for _ in range(4)]
+    options = [rng.normal(size=10) for _ in range(4)]
     expected = np.argmax(np.stack(values), axis=0)
     got = NP.choose(NP.argmax(*values), options)
     assert np.array_equal(got, np.choose(expected, options))
 
 
 def test_wrap_without_remainder():
+    rng = np.random.default_rng(SEED)
     x = np.concatenate(
         [
-            RNG.uniform(-4 * np.pi, 4 * np.pi, 5000),
+            rng.uniform(-4 * np.pi, 4 * np.pi, 5000),
             np.pi * np.arange(-9, 10),
             np.nextafter(np.pi * np.arange(-9, 10), np.inf),
             np.nextafter(np.pi * np.arange(-9, 10), -np.inf),
@@ -119,11 +124,12 @@ def test_wrap_without_remainder():
 
 
 def test_where_between_integers_is_exact():
-    cond = RNG.random(1000) < 0.5
+    rng = np.random.default_rng(SEED)
+    cond = rng.random(1000) < 0.5
     got = NP.where(cond, -1, 1)
     assert got.dtype == float and np.array_equal(got, np.where(cond, -1.0, 1.0))
     assert np.array_equal(NP.where(cond, 3, -7), np.where(cond, 3.0, -7.0))
-    x = RNG.normal(size=1000)
+    x = rng.normal(size=1000)
     assert np.array_equal(NP.where(cond, x, 1), np.where(cond, x, 1))  # not two integers
 
 
@@ -139,28 +145,30 @@ def test_canonical_sign_keeps_the_zero_signs():
 
 
 def test_one_component_for_the_whole_batch_goes_in_as_a_scalar():
+    rng = np.random.default_rng(SEED)
     seen = []
 
     def kernel(a, b):
         seen.append((type(a), type(b)))
         return a * b, a + b
 
-    x = RNG.normal(size=3 * _backend.BLOCK + 5)
+    x = rng.normal(size=3 * _backend.BLOCK + 5)
     out = blocked(kernel, [np.float64(2.0), x], 2, True, x.shape)
     assert np.array_equal(out[0], 2.0 * x) and np.array_equal(out[1], 2.0 + x)
     assert all(a is np.float64 and b is np.ndarray for a, b in seen)
 
 
 def test_a_single_rotation_against_a_batch_as_scalars_and_as_arrays():
-    q = Quaternion.from_array(RNG.normal(size=4))
-    batch = Quaternion.from_array(RNG.normal(size=(2 * _backend.BLOCK + 3, 4)))
-    v = RNG.normal(size=(2 * _backend.BLOCK + 3, 3))
+    rng = np.random.default_rng(SEED)
+    q = Quaternion.from_array(rng.normal(size=4))
+    batch = Quaternion.from_array(rng.normal(size=(2 * _backend.BLOCK + 3, 4)))
+    v = rng.normal(size=(2 * _backend.BLOCK + 3, 3))
     as_batch = Quaternion(*(np.full(batch.shape, x) for x in q.components()))
     assert np.array_equal((q * batch).to_array(), (as_batch * batch).to_array())
     assert np.array_equal((batch * q).to_array(), (batch * as_batch).to_array())
     assert np.array_equal(q.rotate(v), as_batch.rotate(v))
     t = np.linspace(0, 1, 2 * _backend.BLOCK + 3)
-    p = Quaternion.from_array(RNG.normal(size=4))
+    p = Quaternion.from_array(rng.normal(size=4))
     as_batch_p = Quaternion(*(np.full(t.shape, x) for x in p.components()))
     assert np.array_equal(
         rot.slerp(q, p, t).to_array(),
@@ -182,7 +190,8 @@ def test_ignore_overflow_restores_the_callers_error_state():
 
 
 def test_product_overflow_is_refused_in_every_block():
-    q = Quaternion.from_array(RNG.normal(size=(3 * _backend.BLOCK, 4)))
+    rng = np.random.default_rng(SEED)
+    q = Quaternion.from_array(rng.normal(size=(3 * _backend.BLOCK, 4)))
     huge = q.to_array()
     huge[-1] = [1e300, 1e300, 0, 0]
     with pytest.raises(ValueError, match="overflows"):
@@ -235,10 +244,11 @@ def _reference_product(A, B):
 
 @pytest.mark.parametrize("seq", rot.SEQUENCES)
 def test_written_out_product_of_turns_is_the_loop(seq):
+    rng = np.random.default_rng(SEED)
     from rotations.euler import _euler_matrix, _order
     from rotations.matrices import _principal
 
-    angles = RNG.uniform(-3, 3, size=3)
+    angles = rng.uniform(-3, 3, size=3)
     for extrinsic in (True, False):
         order = _order(seq, extrinsic)
         turns = [

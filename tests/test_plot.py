@@ -1,5 +1,7 @@
 """The chapters' figures: each helper draws, and draws what the library computes."""
 
+import logging
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -50,14 +52,25 @@ def test_animation_is_self_contained_html_with_alt_text():
 
 @pytest.mark.parametrize("make", [plot.euler_explorer, plot.quaternion_explorer,
                                   plot.axis_angle_explorer])  # fmt: skip
-def test_explorers_build_and_redraw(make):
-    box = make()
-    controls = box.children[0]
-    sliders = [w for w in controls.children if hasattr(w, "value") and hasattr(w, "min")]
-    assert len(sliders) in (3, 4)
-    for s in sliders:  # every setting redraws, the degenerate zero ones included
-        s.value = 0.0
-    controls.update()
+def test_explorers_build_and_redraw(make, caplog):
+    # ipywidgets catches an exception of the redraw and, outside IPython, only logs it: a
+    # logged record is the failure to look for
+    with caplog.at_level(logging.WARNING):
+        box = make()
+        controls = box.children[0]
+        sliders = [w for w in controls.children if hasattr(w, "value") and hasattr(w, "min")]
+        assert len(sliders) in (3, 4)
+        for s in sliders:  # every setting redraws, the degenerate zero ones included
+            s.value = 0.0
+        controls.update()
+    assert not [r for r in caplog.records if r.levelno >= logging.WARNING], caplog.text
+
+
+def test_an_explorer_whose_redraw_fails_is_caught(monkeypatch, caplog):
+    monkeypatch.setattr(plot, "frame_figure", lambda *a: 1 / 0)
+    with caplog.at_level(logging.WARNING):
+        plot.euler_explorer("xyz")
+    assert "ZeroDivisionError" in caplog.text
 
 
 def test_without_matplotlib_the_error_names_the_extra():

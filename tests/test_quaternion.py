@@ -326,7 +326,7 @@ def test_errors_deep_in_large_batches(monkeypatch):
     # (threads and bit-identical results: tests/test_hardening.py)
     from rotations import _backend
 
-    n = 2 * _backend.BLOCK + 123  # several blocks, and a partial one
+    n = 4 * _backend.BLOCK + 123  # blocks for two workers, and a partial one
     rng = np.random.default_rng(5)
     x = rng.normal(size=(n, 4))
     q = Quaternion.from_array(x)
