@@ -37,9 +37,11 @@ from ._backend import (
     sympy,
     trailing_shape,
 )
+from .matrices import _check_atol, _entries
 from .quaternion import (
     Quaternion,
     _finite,
+    _from_matrices,
     _hamilton,
     _matrix_entries,
     _nonzero,
@@ -499,7 +501,17 @@ def matrix_to_rotvec(R: ArrayLike, atol: float = ATOL) -> np.ndarray:
     >>> matrix_to_rotvec(np.diag([-1.0, 1.0, -1.0])).round(12)  # a half turn about y
     array([0.        , 3.14159265, 0.        ])
     """
+    if not is_symbolic(R):
+        _check_atol(atol)
+        entries, shape = _entries(R, rows=True)
+        if shape != ():  # one pass: each block's matrices to quaternions (checked) to vectors
+            return _from_matrices(entries, shape, atol, R, _block_rotvec, 3, False)
     return to_rotvec(Quaternion.from_matrix(R, atol))
+
+
+def _block_rotvec(a, b, c, d) -> list:
+    # the rotation vectors of one block of unit quaternions, as to_rotvec computes them
+    return [x + 0.0 for x in _quaternion_rotvec(XNP, a, b, c, d)]
 
 
 def angle_between(q: Quaternion, p: Quaternion):

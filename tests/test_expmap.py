@@ -293,6 +293,34 @@ def test_same_kernels_on_symbols_and_numbers():
     assert not any(x.has(sp.Float) for x in (q**2).components())
 
 
+def test_matrix_to_rotvec_of_a_batch_is_one_pass_with_the_same_bits(monkeypatch):
+    """A batch goes from matrices to vectors block by block, with no batch of quaternions in
+    between: the same numbers as to_rotvec(Quaternion.from_matrix(R)), in under twice the
+    output's memory."""
+    import tracemalloc
+
+    from rotations import _backend
+
+    monkeypatch.setattr(_backend, "THREADS", 2)  # two blocks in flight, whatever the cores
+    rng = np.random.default_rng(SEED)
+    n = 10**6
+    R = Quaternion.from_array(rng.normal(size=(n, 4))).to_matrix()
+    for k, (axis, angle) in enumerate(EDGE_ROTATIONS.values()):
+        R[k * 99_991] = rot.axis_angle_to_matrix(axis, angle)  # in many blocks
+    tracemalloc.start()
+    got = expmap.matrix_to_rotvec(R)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert peak < 2 * got.nbytes
+    want = expmap.to_rotvec(Quaternion.from_matrix(R))
+    assert np.array_equal(got, want) and np.array_equal(np.signbit(got), np.signbit(want))
+    bad = R[:5].copy()
+    bad[4] = np.diag([1.0, 1.0, -1.0])
+    with pytest.raises(ValueError, match="reflection"):
+        expmap.matrix_to_rotvec(bad)
+    assert expmap.matrix_to_rotvec(np.zeros((2, 0, 3, 3))).shape == (2, 0, 3)
+
+
 def test_large_batches_are_blocked(monkeypatch):
     from rotations import _backend
 
