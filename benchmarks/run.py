@@ -609,6 +609,8 @@ def _peak(mem, out) -> str:
 def targets(main_ops, get, sizes) -> list[str]:
     """The performance targets, each with the operations that miss it in this run."""
     out = ["## Targets", "", "| target | met | missed by |", "|---|---|---|"]
+    if not main_ops:  # --only chose none of the operations the targets are about
+        return []
 
     def check(text, n, key, limit, fmt="{:.2f}"):
         rs = [(o.name, get.get((o.name, n))) for o in main_ops]
@@ -686,6 +688,8 @@ def summary(ops, rows, meta) -> str:
         lines.append(f"| {o.name} | " + " | ".join(cells) + " |")
     for n in sizes:
         ratios = [get[(o.name, n)]["ratio_fastest"] for o in main_ops]
+        if not ratios:  # --only chose none of the main operations
+            continue
         geo = math.exp(sum(map(math.log, ratios)) / len(ratios))
         lines.append(f"\nGeometric mean at N = {n:,}: {geo:.2f}; worst "
                      f"{max(ratios):.2f}.")  # fmt: skip
@@ -769,8 +773,8 @@ def summary(ops, rows, meta) -> str:
         unchecked = [o.name for o in ops if o.compare is None]
         lines.append("")
         lines.append("Every result was checked equal to rotations' (a quaternion up to its sign) "
-                     "before timing, except " + ", ".join(unchecked) + " (not the same "
-                     "mathematical operation, or random).")  # fmt: skip
+                     "before timing" + (", except " + ", ".join(unchecked) + " (not the same "
+                     "mathematical operation, or random)" if unchecked else "") + ".")  # fmt: skip
     return "\n".join(lines)
 
 
