@@ -129,8 +129,9 @@ def _exp(xp, a, b, c, d, real=None) -> tuple:
     if real is None:
         real = s == 0
     e = xp.exp(a)
-    k = e * xp.sin(s) / xp.where(real, 1, s)
-    return e * xp.cos(s), k * b, k * c, k * d
+    cos, sin = xp.cos_sin(s)
+    k = e * sin / xp.where(real, 1, s)
+    return e * cos, k * b, k * c, k * d
 
 
 def _log(xp, a, b, c, d, real=None) -> tuple:
@@ -176,9 +177,9 @@ def _power(xp, a, b, c, d, t, real=None) -> tuple:
         )
     phi = xp.atan2(s, a)
     m = n2 ** (t / 2) / f**t  # |q|^t
-    w = m * xp.cos(t * phi)
-    k = m * xp.sin(t * phi) / xp.where(real, 1, s)
-    return w, k * b, k * c, k * d
+    cos, sin = xp.cos_sin(t * phi)
+    k = m * sin / xp.where(real, 1, s)
+    return m * cos, k * b, k * c, k * d
 
 
 def _rotvec_quaternion(xp, x, y, z, zero=None) -> tuple:
@@ -190,9 +191,9 @@ def _rotvec_quaternion(xp, x, y, z, zero=None) -> tuple:
     theta = _length(xp, x, y, z)
     if zero is None:
         zero = theta == 0
-    half = theta / 2
-    k = xp.sin(half) / xp.where(zero, 1, theta)
-    return xp.cos(half), k * x, k * y, k * z
+    cos, sin = xp.cos_sin(theta / 2)
+    k = sin / xp.where(zero, 1, theta)
+    return cos, k * x, k * y, k * z
 
 
 def _quaternion_rotvec(xp, a, b, c, d, negative=None, real=None) -> tuple:
