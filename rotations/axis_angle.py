@@ -83,9 +83,13 @@ def _rodrigues(xp, w1, w2, w3, theta) -> tuple:
     ch, sh = xp.cos_sin(theta / 2)  # of the half angle, instead of three of the angle
     v = 2 * sh * sh
     c, s = 1 - v, 2 * sh * ch
-    return (c + v * n1 * n1, v * n1 * n2 - s * n3, v * n1 * n3 + s * n2,
-            v * n1 * n2 + s * n3, c + v * n2 * n2, v * n2 * n3 - s * n1,
-            v * n1 * n3 - s * n2, v * n2 * n3 + s * n1, c + v * n3 * n3)  # fmt: skip
+    # each product once (the same operations, in the same order, as written out in full)
+    vn1, vn2, vn3 = v * n1, v * n2, v * n3
+    p12, p13, p23 = vn1 * n2, vn1 * n3, vn2 * n3
+    s1, s2, s3 = s * n1, s * n2, s * n3
+    return (c + vn1 * n1, p12 - s3, p13 + s2,
+            p12 + s3, c + vn2 * n2, p23 - s1,
+            p13 - s2, p23 + s1, c + vn3 * n3)  # fmt: skip
 
 
 def matrix_to_axis_angle(R: ArrayLike, atol: float = ATOL):
