@@ -67,6 +67,8 @@ def finite_floats(x: Any, n: int):
         if x.shape != (n,) or x.dtype.kind not in "iuf":
             return None
         values = x.tolist()
+        if x.dtype.kind == "f" and x.dtype.itemsize <= 8:  # tolist gave Python floats
+            return values if all(map(math.isfinite, values)) else None
     elif type(x) in (list, tuple) and len(x) == n:
         if not all(type(v) in _REAL_TYPES for v in x):
             return None
