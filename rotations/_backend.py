@@ -220,7 +220,8 @@ class PY:
 
     @staticmethod
     def maxabs(*values):
-        return max(map(abs, values))
+        # Python's max drops a NaN that is not first: a NaN entry must give a NaN defect
+        return math.nan if any(map(math.isnan, values)) else max(map(abs, values))
 
     @staticmethod
     def choose(k, options):
@@ -298,7 +299,7 @@ class NP:
         """(cos x, sin x) from t = tan(x/2): cos x = 1 − 2t²/(1 + t²), sin x = 2t/(1 + t²).
 
         One vectorised tangent instead of numpy's scalar sine and cosine loops. The sine is
-        within 3 ulp of sin x, the cosine within 4e-16 of cos x (absolutely: near a zero of
+        within 3 ulp of sin x, the cosine within 2⁻⁵¹ ≈ 4.4e-16 of cos x (absolutely: near a zero of
         the cosine its relative error grows, as that of any cosine of a rounded angle would);
         both are exact for |x| < 1e-8. |t| stays below about 1e19 for every float, so t²
         does not overflow.

@@ -882,15 +882,24 @@ def _from_matrices(entries, shape, atol, R, then=None, count=4, soa=True):
         # max |RᵀR − I| over the block, from the six entries of the library's measure
         # (the largest and the smallest of each, without a pass for |·|)
         gram = _gram(NP, *r)
-        err = max(max(g.max(), -g.min()) for g in gram)
+        err = np.max([(g.max(), -g.min()) for g in gram])  # NaN, if any entry is NaN
         stats.append((err, _det(NP, *r).min()))
         q = [x + 0.0 for x in _canonical(NP, *_shepperd(NP, *r))]
-        return q if then is None else then(*q)
+        if then is None:
+            return q
+        try:
+            return then(*q)
+        except ValueError as exc:  # only of a matrix that is no rotation: named first, below
+            failed.append(exc)
+            return [np.full(len(m), np.nan)] * count
 
-    out = blocked(kernel, [entries], count, soa, shape)
+    failed: list = []
+    out = blocked(kernel, [entries], count, soa, shape, invalid=True)  # NaN: refused below
     if stats:
         err, det = np.array(stats).T
         _raise_defects(np.max(err), np.min(det), atol, R)
+    if failed:
+        raise failed[0]
     return out
 
 

@@ -43,16 +43,17 @@ HARD_ANGLES = np.concatenate(
 )
 
 
-def test_cos_sin_from_one_tangent():
-    cos, sin = NP.cos_sin(HARD_ANGLES)
-    # the sine to a few units in the last place, relative, everywhere
-    ulp = np.spacing(np.abs(np.sin(HARD_ANGLES)))
-    assert np.all(np.abs(sin - np.sin(HARD_ANGLES)) <= 4 * ulp)
-    # the cosine to a few times 1e-16, absolute (near its zeros the relative error grows,
-    # as that of any cosine of a rounded angle does)
-    assert np.max(np.abs(cos - np.cos(HARD_ANGLES))) <= 4e-16
+@pytest.mark.parametrize("x", [HARD_ANGLES, np.linspace(-20, 20, 2_000_001)], ids=["hard", "grid"])
+def test_cos_sin_from_one_tangent(x):
+    cos, sin = NP.cos_sin(x)
+    # the sine within 3 units in the last place, relative, everywhere (as documented)
+    ulp = np.spacing(np.abs(np.sin(x)))
+    assert np.all(np.abs(sin - np.sin(x)) <= 3 * ulp)
+    # the cosine within 2⁻⁵¹, absolute (near its zeros the relative error grows, as that of
+    # any cosine of a rounded angle does)
+    assert np.max(np.abs(cos - np.cos(x))) <= 2.0**-51
     # cos² + sin² = 1 to rounding, and the exact values at 0
-    assert np.max(np.abs(cos * cos + sin * sin - 1)) <= 8e-16
+    assert np.max(np.abs(cos * cos + sin * sin - 1)) <= 2.0**-50
     c0, s0 = NP.cos_sin(np.array([0.0]))
     assert c0[0] == 1.0 and s0[0] == 0.0
 

@@ -299,3 +299,37 @@ def test_random_batches_still_agree_with_scipy(rng):
     assert np.allclose(q.to_matrix(), ref.as_matrix(), atol=1e-14)
     assert same_up_to_sign(Quaternion.from_matrix(q.to_matrix()).to_array(),
                            ref.as_quat(scalar_first=True), atol=1e-14)  # fmt: skip
+
+
+MATRIX_INPUTS = {
+    "from_matrix": Quaternion.from_matrix,
+    "matrix_to_euler": lambda R: rot.matrix_to_euler(R, "zyz"),
+    "matrix_to_axis_angle": rot.matrix_to_axis_angle,
+    "matrix_to_rotvec": rot.matrix_to_rotvec,
+}
+
+
+@pytest.mark.parametrize("call", list(MATRIX_INPUTS.values()), ids=list(MATRIX_INPUTS))
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf])
+def test_a_non_finite_entry_anywhere_is_refused(call, value):
+    """At each of the nine places, in a single matrix, a nested list and deep in a batch of
+    many blocks: a ValueError that names it, never NaN angles or a warning first."""
+    for i in range(3):
+        for j in range(3):
+            R = np.eye(3)
+            R[i, j] = value
+            batch = np.repeat(np.eye(3)[None], 2 * _backend.BLOCK + 5, axis=0)
+            batch[-2] = R
+            for x in (R, R.tolist(), batch):
+                with pytest.raises(ValueError, match="NaN or inf"), np.errstate(all="raise"):
+                    call(x)
+            with pytest.raises(ValueError, match="NaN or inf"):
+                rot.is_rotation_matrix(R)
+
+
+@pytest.mark.parametrize("call", list(MATRIX_INPUTS.values()), ids=list(MATRIX_INPUTS))
+def test_huge_matrices_are_named_not_orthogonal_alone_and_in_batches(call):
+    # R Rᵀ overflows to inf: the defect is what is wrong, as for a single matrix
+    for x in (np.eye(3) * 1e160, np.full((2, 3, 3), 1e200), np.eye(3)[None].repeat(3, 0) * 1e160):
+        with pytest.raises(ValueError, match="not orthogonal"):
+            call(x)
