@@ -507,6 +507,8 @@ def matrix_to_rotvec(R: ArrayLike, atol: float = ATOL) -> np.ndarray:
         entries, shape = _entries(R, rows=True)
         if shape != ():  # one pass: each block's matrices to quaternions (checked) to vectors
             return _from_matrices(entries, shape, atol, R, _block_rotvec, 3, False)
+        if type(R) is not np.ndarray:  # a nested list, say: converted once, here
+            R = np.array(entries).reshape(3, 3)
     return to_rotvec(Quaternion.from_matrix(R, atol))
 
 

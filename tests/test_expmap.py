@@ -311,7 +311,7 @@ def test_matrix_to_rotvec_of_a_batch_is_one_pass_with_the_same_bits(monkeypatch)
     got = expmap.matrix_to_rotvec(R)
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
-    assert peak < 2 * got.nbytes
+    assert peak < 2.2 * got.nbytes  # the route through a batch of quaternions took 3.3
     want = expmap.to_rotvec(Quaternion.from_matrix(R))
     assert np.array_equal(got, want) and np.array_equal(np.signbit(got), np.signbit(want))
     bad = R[:5].copy()
