@@ -44,6 +44,8 @@ def as_finite(x: Any, name: str) -> np.ndarray:
     if arr.dtype.kind not in "biuf":
         if arr.dtype.kind == "c":
             raise ValueError(f"{name} must be real numbers, got complex values")
+        if arr.dtype.kind == "O" and any(type(v) is int for v in arr.flat):
+            raise ValueError(f"{name} has an integer beyond the float range (about 1.8e308)")
         if is_symbolic(x) or arr.dtype.kind == "O" and any(map(is_symbolic, arr.flat)):
             raise ValueError(
                 f"{name} mixes sympy expressions with numbers or arrays; symbolic input is "
@@ -75,14 +77,20 @@ def finite_floats(x: Any, n: int):
         values = x
     else:
         return None
-    values = [float(v) for v in values]
+    try:
+        values = [float(v) for v in values]
+    except OverflowError:  # an integer beyond the float range: the general path names it
+        return None
     return values if all(map(math.isfinite, values)) else None
 
 
 def finite_float(x: Any):
     """``x`` as a Python float if it is one finite real number (not a bool); else None."""
     if type(x) in _REAL_TYPES or type(x) is np.ndarray and x.shape == () and x.dtype.kind in "iuf":
-        x = float(x)
+        try:
+            x = float(x)
+        except OverflowError:  # an integer beyond the float range: the general path names it
+            return None
         return x if math.isfinite(x) else None
     return None
 

@@ -126,6 +126,10 @@ def _exp(xp, a, b, c, d, real=None) -> tuple:
     0 · v = 0, the limit.
     """
     s = _length(xp, b, c, d)
+    if xp.any(s == math.inf):
+        raise ValueError(
+            "exp: the length of the vector part overflows the floating-point range (about 1.8e308)"
+        )
     if real is None:
         real = s == 0
     e = xp.exp(a)
@@ -152,10 +156,11 @@ def _log(xp, a, b, c, d, real=None) -> tuple:
             "unit vector n, so no logarithm is chosen; pass a quaternion that is not a negative "
             "real number"
         )
-    k = xp.atan2(s, a) / xp.where(real, 1, s)
+    phi, r = xp.atan2(s, a), xp.where(real, 1, s)
     # ln|q| = ½ ln|f q|² − ln f. On symbols f = 1 and ln f = 0, so no proof sees the sign of
-    # the last term; the tests check it on quaternions of norm 1e-300 and 1e300
-    return xp.log(n2) / 2 - xp.log(f), k * b, k * c, k * d
+    # the last term; the tests check it on quaternions of norm 1e-300 and 1e300. The direction
+    # v / |v| before φ: φ / |v| overflows when v is tiny and a < 0 (φ near π)
+    return xp.log(n2) / 2 - xp.log(f), phi * (b / r), phi * (c / r), phi * (d / r)
 
 
 def _power(xp, a, b, c, d, t, real=None) -> tuple:
@@ -177,9 +182,12 @@ def _power(xp, a, b, c, d, t, real=None) -> tuple:
         )
     phi = xp.atan2(s, a)
     m = n2 ** (t / 2) / f**t  # |q|^t
-    cos, sin = xp.cos_sin(t * phi)
-    k = m * sin / xp.where(real, 1, s)
-    return m * cos, k * b, k * c, k * d
+    angle = t * phi
+    if xp.any(abs(angle) == math.inf):
+        raise ValueError("q ** t: t times the angle of q overflows the floating-point range")
+    cos, sin = xp.cos_sin(angle)
+    k, r = m * sin, xp.where(real, 1, s)  # the direction v / |v| first, as in _log
+    return m * cos, k * (b / r), k * (c / r), k * (d / r)
 
 
 def _rotvec_quaternion(xp, x, y, z, zero=None) -> tuple:
@@ -189,6 +197,11 @@ def _rotvec_quaternion(xp, x, y, z, zero=None) -> tuple:
     v ≠ 0, θ > 0 however small v is (the length is rescaled), and sin(θ/2)/θ keeps all digits.
     """
     theta = _length(xp, x, y, z)
+    if xp.any(theta == math.inf):
+        raise ValueError(
+            "the rotation vector's length overflows the floating-point range (about 1.8e308); "
+            "reduce its angle modulo 2π first"
+        )
     if zero is None:
         zero = theta == 0
     cos, sin = xp.cos_sin(theta / 2)
@@ -361,7 +374,7 @@ def power(q: Quaternion, t) -> Quaternion:
     shape = np.broadcast_shapes(q.shape, t.shape)
     try:
         out = run(_power, (*q.components(), t), shape, 4)
-    except OverflowError:  # Python floats raise where numpy returns inf
+    except (OverflowError, ZeroDivisionError):  # Python floats raise where numpy gives inf
         out = (math.inf,) * 4
     return _finite(Quaternion._new(*out, False), "q ** t")
 

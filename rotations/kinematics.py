@@ -147,7 +147,8 @@ def integrate_angular_velocity(
     if np.any(step <= 0):
         raise ValueError("dt must be positive: a step lasts a positive time")
     batch = np.broadcast_shapes(q0.shape, w.shape[1:-1])
-    rv = w * step.reshape((-1,) + (1,) * (w.ndim - 1)) if step.ndim else w * float(step)
+    with np.errstate(over="ignore"):  # a step too long is refused by name in the kernel
+        rv = w * step.reshape((-1,) + (1,) * (w.ndim - 1)) if step.ndim else w * float(step)
     rv = np.broadcast_to(rv, (n, *batch, 3))
     first = [np.broadcast_to(c, batch) for c in start]
     if n == 0:

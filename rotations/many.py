@@ -103,7 +103,14 @@ def _weights(weights, n: int, shape: tuple, what: str) -> np.ndarray:
         raise ValueError("weights must be nonnegative")
     if not np.any(w > 0):
         raise ValueError("weights are all zero: nothing to average")
-    return w.reshape(-1)
+    return w.reshape(-1) * _power_of_two(w)  # exact; the results do not depend on the scale
+
+
+def _power_of_two(x: np.ndarray) -> float:
+    """2⁻ᵏ with the largest |x| in [1/2, 1) after the scaling (1 for zeros): an exact scale
+    under which sums of products neither overflow nor underflow."""
+    m = float(np.max(np.abs(x))) if x.size else 0.0
+    return math.ldexp(1.0, min(1000, -math.frexp(m)[1])) if m else 1.0  # 2¹⁰⁰⁰ at most
 
 
 # --- public functions ------------------------------------------------------------------------
@@ -155,10 +162,14 @@ def random(size=None, rng=None) -> Quaternion:
         shape = (size,) if isinstance(size, (int, np.integer)) else tuple(size)
     except TypeError:
         shape = (size,)
-    if not all(isinstance(n, (int, np.integer)) and n >= 0 for n in shape):
+    if not all(
+        isinstance(n, (int, np.integer)) and not isinstance(n, (bool, np.bool_)) and n >= 0
+        for n in shape
+    ):
         raise ValueError(
             f"size must be None, a nonnegative integer or a tuple of them, got {size!r}"
         )
+    shape = tuple(int(n) for n in shape)  # Python ints: numpy's small ones overflow in sizes
     u = gen.random((3, *shape)).reshape(3, -1)
     out = blocked(lambda *x: _shoemake(XNP, *x), list(u), 4, True, shape)
     return Quaternion._new(out[0], out[1], out[2], out[3], False)
@@ -288,10 +299,20 @@ def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None):
     A, B = A.reshape(-1, 3), B.reshape(-1, 3)
     if len(A) == 0:
         raise ValueError("align_vectors needs at least one pair of vectors, got none")
-    w = _weights(weights, len(A), (len(A),), "vectors")
-    Bw = (A * w[:, None]).T @ B  # Σ w a bᵀ
+    scale = None if weights is None else as_finite(weights, "weights")
+    w = _weights(weights, len(A), (len(A),), "vectors")  # scaled by a power of two
+    # Σ w a bᵀ of a and b each scaled by a power of two (exact): its top eigenvector, the
+    # answer, does not depend on the scale, and tiny or huge vectors neither underflow nor
+    # overflow in the products
+    As, Bs = A * _power_of_two(A), B * _power_of_two(B)
+    Bw = (As * w[:, None]).T @ Bs
     K = np.array(_davenport(XPY, *Bw.ravel().tolist())).reshape(4, 4)
     top, _ = _top_eigenvector(K)
     q = _unit_quaternion(top)
+    # the root of Σ w |a − R b|², on the residuals scaled by a power of two, then scaled back
     residual = A - q.rotate(B)
-    return q, float(np.sqrt(np.sum(w * np.einsum("ij,ij->i", residual, residual))))
+    f = _power_of_two(residual)
+    r2 = np.einsum("ij,ij->i", residual * f, residual * f)
+    wmax = 1.0 if scale is None else float(np.max(scale))
+    back = math.sqrt(wmax) / math.sqrt(float(np.max(w))) / f  # the scales undone
+    return q, float(np.sqrt(np.sum(w * r2))) * back

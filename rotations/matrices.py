@@ -13,6 +13,8 @@ that is visibly not a rotation.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -228,8 +230,12 @@ def _defects(xp, *r):
 
 
 def _check_atol(atol) -> None:
-    if not (isinstance(atol, (int, float)) and not isinstance(atol, bool) and atol >= 0):
-        raise ValueError(f"atol must be a number >= 0, got {atol!r}")
+    if not (
+        isinstance(atol, (int, float, np.integer, np.floating))
+        and not isinstance(atol, (bool, np.bool_))
+        and 0 <= atol < math.inf
+    ):
+        raise ValueError(f"atol must be a finite number >= 0, got {atol!r}")
 
 
 def _raise_defects(err, det, atol: float, R, name: str = "R") -> None:

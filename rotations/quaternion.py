@@ -124,7 +124,12 @@ class Quaternion:
         if self.symbolic:
             a, b, c, d = (sympy().sympify(x) for x in comps)
         elif all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in comps):
-            a, b, c, d = (float(x) for x in comps)
+            try:
+                a, b, c, d = (float(x) for x in comps)
+            except OverflowError:
+                raise ValueError(
+                    "quaternion component is an integer beyond the float range (about 1.8e308)"
+                ) from None
             if not all(map(math.isfinite, (a, b, c, d))):
                 raise ValueError(
                     "quaternion component contains NaN or inf; expected finite numbers"
@@ -214,18 +219,22 @@ class Quaternion:
     def __add__(self, other: Quaternion) -> Quaternion:
         if not isinstance(other, Quaternion):
             return NotImplemented
-        return Quaternion._new(
-            self.a + other.a, self.b + other.b, self.c + other.c, self.d + other.d,
-            self.symbolic or other.symbolic,
-        )  # fmt: skip
+        with np.errstate(over="ignore"):
+            total = Quaternion._new(
+                self.a + other.a, self.b + other.b, self.c + other.c, self.d + other.d,
+                self.symbolic or other.symbolic,
+            )  # fmt: skip
+        return _finite(total, "q + p")
 
     def __sub__(self, other: Quaternion) -> Quaternion:
         if not isinstance(other, Quaternion):
             return NotImplemented
-        return Quaternion._new(
-            self.a - other.a, self.b - other.b, self.c - other.c, self.d - other.d,
-            self.symbolic or other.symbolic,
-        )  # fmt: skip
+        with np.errstate(over="ignore"):
+            difference = Quaternion._new(
+                self.a - other.a, self.b - other.b, self.c - other.c, self.d - other.d,
+                self.symbolic or other.symbolic,
+            )  # fmt: skip
+        return _finite(difference, "q - p")
 
     def __neg__(self) -> Quaternion:
         return self._like(-self.a, -self.b, -self.c, -self.d)
@@ -358,7 +367,10 @@ class Quaternion:
         >>> Quaternion(0, 3e300, 0, 4e300).norm()
         5e+300
         """
-        return _scalar(self._evaluate(_norm, 1)[0])
+        n = _scalar(self._evaluate(_norm, 1)[0])
+        if not self.symbolic and not np.all(np.isfinite(n)):
+            raise ValueError("|q| overflows the floating-point range (about 1.8e308)")
+        return n
 
     def inverse(self) -> Quaternion:
         r"""The inverse :math:`q^{-1} = q^* / |q|^2`, so that :math:`q q^{-1} = q^{-1} q = 1`.
@@ -464,9 +476,10 @@ class Quaternion:
         True
         """
         a, b, c, d = self.components()
-        aa, bb, cc, dd = a * a, b * b, c * c, d * d
-        ab, ac, ad, bc, bd, cd = a * b, a * c, a * d, b * c, b * d, c * d
-        return assemble(
+        with np.errstate(over="ignore", invalid="ignore"):  # an overflow is refused below
+            aa, bb, cc, dd = a * a, b * b, c * c, d * d
+            ab, ac, ad, bc, bd, cd = a * b, a * c, a * d, b * c, b * d, c * d
+        M = assemble(
             [
                 [aa + bb + cc + dd, 0, 0, 0],
                 [0, aa + bb - cc - dd, 2 * (bc - ad), 2 * (bd + ac)],
@@ -475,6 +488,12 @@ class Quaternion:
             ],
             self.symbolic,
         )
+        if not self.symbolic and not np.isfinite(M).all():
+            raise ValueError(
+                "the conjugation matrix overflows the floating-point range (its entries are "
+                "products of two components); normalise the quaternion first"
+            )
+        return M
 
     # --- rotations ---------------------------------------------------------------------
     def to_matrix(self):
@@ -533,6 +552,22 @@ class Quaternion:
         >>> Quaternion.from_axis_angle([0, 0, 1], np.pi / 2).rotate([1, 0, 0]).round(12)
         array([0., 1., 0.])
         """
+        out = self._rotate(v)
+        if self.symbolic or is_symbolic(v):
+            return out
+        with np.errstate(over="ignore", invalid="ignore"):
+            if math.isfinite(out.sum()):
+                return out
+        # the products in the kernel reach 3 |v|: for |v| near the float range, rotate v / 4
+        # (exact), and scale back if the rotated vectors fit (finite sums of huge values
+        # overflow too: those come here, and come out the same)
+        with np.errstate(over="ignore"):
+            out = 4.0 * self._rotate(np.asarray(v, dtype=float) * 0.25)
+        if not np.isfinite(out).all():
+            raise ValueError("the rotated vectors overflow the floating-point range")
+        return out
+
+    def _rotate(self, v):
         if type(self.a) is float:
             x = finite_floats(v, 3)
             if x is not None:  # one rotation of one vector: Python floats
@@ -551,7 +586,7 @@ class Quaternion:
         ins = [flat_or_scalar(c, shape) for c in self.components()] + [
             flat_or_scalar(x[..., k], shape) for k in range(3)
         ]
-        return blocked(lambda *y: _rotated(NP, *y), ins, 3, False, shape)
+        return blocked(lambda *y: _rotated(NP, *y), ins, 3, False, shape, invalid=True)
 
     def to_axis_angle(self):
         r"""Axis and angle of the rotation, read off the components as in the notes.

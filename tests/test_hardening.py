@@ -333,3 +333,85 @@ def test_huge_matrices_are_named_not_orthogonal_alone_and_in_batches(call):
     for x in (np.eye(3) * 1e160, np.full((2, 3, 3), 1e200), np.eye(3)[None].repeat(3, 0) * 1e160):
         with pytest.raises(ValueError, match="not orthogonal"):
             call(x)
+
+
+# Results computed inside the library at the edges of the float range: the right answer, or a
+# ValueError that says what overflows; never NaN, inf or a bare arithmetic error.
+QUARTER_Z = Quaternion.from_axis_angle([0, 0, 1], np.array([0.1, 0.2, 0.3]))
+A2, B2 = np.array([[0, 1, 0], [0, 0, 1.0]]), np.array([[1, 0, 0], [0, 0, 1.0]])  # a quarter turn
+RIGHT_AT_THE_EDGES = [
+    ("log, tiny vector, a < 0", lambda: Quaternion(-1, 0, 0, 1e-308).log(), [0, 0, 0, math.pi]),
+    ("log, huge a < 0", lambda: Quaternion(-1e300, 0, 0, 1e-10).log(),
+     [math.log(1e300), 0, 0, math.pi]),
+    ("sqrt, tiny vector, a < 0", lambda: Quaternion(-1, 0, 0, 1e-310) ** 0.5, [0, 0, 0, 1]),
+    ("rotate a huge vector", lambda: Quaternion(0, 0, 0, 1).rotate([1e308, 0, 0]), [-1e308, 0, 0]),
+    ("rotate huge vectors", lambda: Quaternion(1, 0, 0, 1).rotate([[1.7e308, 1.7e308, 0]] * 2),
+     [[-1.7e308, 1.7e308, 0]] * 2),
+    ("rotate huge vectors a third of a turn", lambda: Quaternion(1, 1, 1, 1)
+     .rotate([1.7e308, 1.7e308, 1.7e308]), [1.7e308] * 3),
+    ("mean, huge weights", lambda: rot.mean(QUARTER_Z, [1e308] * 3),
+     Quaternion.from_axis_angle([0, 0, 1], 0.2)),
+    ("mean, subnormal weights", lambda: rot.mean(QUARTER_Z, [1e-320] * 3),
+     Quaternion.from_axis_angle([0, 0, 1], 0.2)),
+    ("align tiny vectors", lambda: rot.align_vectors(A2 * 1e-160, B2 * 1e-160)[0],
+     Quaternion.from_axis_angle([0, 0, 1], math.pi / 2)),
+    ("align huge vectors", lambda: rot.align_vectors(A2 * 1e160, B2 * 1e160)[0],
+     Quaternion.from_axis_angle([0, 0, 1], math.pi / 2)),
+    ("align, huge weights", lambda: rot.align_vectors(A2, B2, [1e308] * 2),
+     (Quaternion.from_axis_angle([0, 0, 1], math.pi / 2), 0.0)),
+    ("random of a small numpy int", lambda: Quaternion.random(np.int16(3), rng=1).shape, (3,)),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("call, expected", [c[1:] for c in RIGHT_AT_THE_EDGES],
+                         ids=[c[0] for c in RIGHT_AT_THE_EDGES])  # fmt: skip
+def test_right_answers_at_the_edges_of_the_float_range(call, expected):
+    with np.errstate(all="raise"):
+        got = call()
+    if isinstance(expected, tuple) and isinstance(expected[0], Quaternion):
+        assert same_up_to_sign(got[0].to_array(), expected[0].to_array())
+        assert got[1] == pytest.approx(expected[1], abs=1e-15)
+    elif isinstance(expected, Quaternion):
+        assert same_up_to_sign(got.to_array(), expected.to_array())
+    elif isinstance(expected, tuple):
+        assert got == expected
+    else:
+        want = np.array(expected, dtype=float)
+        have = got.to_array() if isinstance(got, Quaternion) else np.asarray(got)
+        assert np.allclose(have, want, rtol=1e-15, atol=1e-15), have
+
+
+REFUSED_AT_THE_EDGES = [
+    ("sum overflows", lambda: Quaternion(1.7e308, 0, 0, 0) + Quaternion(1.7e308, 0, 0, 0),
+     "q \\+ p overflows"),
+    ("difference overflows", lambda: Quaternion(np.full(2, 1.7e308), 0, 0, 0)
+     - Quaternion(-1.7e308, 0, 0, 0), "q - p overflows"),
+    # 45° about z: (x, x, 0) goes to (0, √2 x, 0), beyond the floats for x = 1.7e308
+    ("rotated vector overflows", lambda: Quaternion.from_axis_angle([0, 0, 1], math.pi / 4)
+     .rotate([1.7e308, 1.7e308, 0]), "rotated vectors overflow"),
+    ("rotation vector too long", lambda: Quaternion.from_rotvec([1.7e308, 1.7e308, 0]), "length"),
+    ("rotation vectors too long", lambda: rot.rotvec_to_matrix([[1.7e308, 1.7e308, 0]] * 2),
+     "length"),
+    ("angular velocity step too long",
+     lambda: rot.integrate_angular_velocity(Quaternion(), [[1e300, 0, 0]], 1e10), "length"),
+    ("exp of a too long vector", lambda: Quaternion(0, 1.7e308, 1.7e308, 0).exp(), "length"),
+    ("power angle overflows", lambda: Quaternion(-1, 0, 0, 0) ** 1e308, "t times the angle"),
+    ("power overflows", lambda: Quaternion(1e300, 0, 0, 0) ** 1.1, "overflows"),
+    ("infinite atol", lambda: Quaternion.from_matrix(np.eye(3) * 1e300, atol=np.inf), "atol"),
+    ("conjugation matrix overflows",
+     lambda: Quaternion(1e200, 1e200, 0, 0).conjugation_matrix(), "conjugation matrix overflows"),
+    ("norm overflows", lambda: Quaternion(*[1.7e308] * 4).norm(), "overflows"),
+    ("integer beyond floats", lambda: Quaternion(10**400, 0, 0, 0), "integer beyond"),
+    ("integer angle beyond floats", lambda: rot.euler_to_matrix([10**400, 0, 0], "xyz"),
+     "integer beyond"),
+    ("integer axis beyond floats", lambda: Quaternion.from_axis_angle([10**400, 0, 0], 1),
+     "integer beyond"),
+    ("bool size", lambda: Quaternion.random(True), "size"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("call, message", [c[1:] for c in REFUSED_AT_THE_EDGES],
+                         ids=[c[0] for c in REFUSED_AT_THE_EDGES])  # fmt: skip
+def test_results_beyond_the_float_range_are_refused_by_name(call, message):
+    with pytest.raises(ValueError, match=message), np.errstate(all="raise"):
+        call()
