@@ -846,6 +846,16 @@ class Quaternion:
         return "$" + " + ".join(terms).replace("+ - ", "- ").replace("+ -", "- ") + "$"
 
 
+_T_MAX = 2.0**52  # beyond, 1 − t is not exact: the weights of q0 and q1 lose their sum
+
+
+def _t_too_large():
+    raise ValueError(
+        "slerp's t must be at most 2**52 (4.5e15) in size, where 1 - t is exact in floating "
+        "point; farther out the interpolation has no correct digits"
+    )
+
+
 def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -> Quaternion:
     r"""Spherical linear interpolation between the rotations ``q0`` (t = 0) and ``q1`` (t = 1).
 
@@ -865,7 +875,11 @@ def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -
     q0, q1 : Quaternion
         Nonzero quaternions (normalised here), single or batches that broadcast.
     t : array_like
-        Interpolation parameter(s), broadcasting against the batch shape.
+        Interpolation parameter(s), broadcasting against the batch shape. Outside
+        :math:`[0, 1]` the path goes on along the same great circle, with an error that
+        grows in proportion to :math:`|t|` (about :math:`|t| \cdot 10^{-16}`: the weights
+        grow like :math:`|t|` and cancel); at most :math:`2^{52}` in size, where
+        :math:`1 - t` is still exact in floating point.
     shortest : bool
         Replace ``q1`` by ``-q1`` (the same rotation) where ``q0 · q1 < 0``, so that the
         path is the shorter of the two.
@@ -874,7 +888,7 @@ def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -
     ------
     ValueError
         If ``shortest=False`` and ``q1 = -q0``: then every great circle through them is
-        equally short and the path is not defined.
+        equally short and the path is not defined; if :math:`|t| > 2^{52}`.
 
     Examples
     --------
@@ -888,6 +902,8 @@ def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -
     kernel = _slerp if shortest else _slerp_long
     tt = finite_float(t)
     if tt is not None and type(q0.a) is float and type(q1.a) is float:  # Python floats
+        if abs(tt) > _T_MAX:
+            _t_too_large()
         return Quaternion._new(*kernel(PY, *q0.components(), *q1.components(), tt), False)
     if q0.symbolic or q1.symbolic or is_symbolic(t):
         raise ValueError(
@@ -895,6 +911,8 @@ def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -
             "symbols; rotations.proofs proves each branch of the kernel"
         )
     t = as_finite(t, "t")
+    if t.size and np.max(np.abs(t)) > _T_MAX:
+        _t_too_large()
     comps = (*q0.components(), *q1.components())
     shape = np.broadcast_shapes(q0.shape, q1.shape, t.shape)
     if shape == ():
@@ -1099,8 +1117,9 @@ def _slerp_angle(xp, a0, b0, c0, d0, a1, b1, c1, d1) -> tuple:
 
 def _slerp_weights(xp, omega, t, small=None) -> tuple:
     """sin((1 − t)Ω)/sin Ω and sin(tΩ)/sin Ω; branch ``small`` (Ω < 1e-9): 1 − t and t."""
-    if small is None:
-        small = omega < 1e-9
+    if small is None:  # (numbers only: the proofs name the branch)
+        # the blend is within 1e-18 of the sines while |t| Ω, not only Ω, is below 1e-9
+        small = omega * xp.where(abs(t) > 1, abs(t), 1) < 1e-9
     s = xp.sin(xp.where(small, 1, omega))
     w0 = xp.where(small, 1 - t, xp.sin((1 - t) * omega) / s)
     w1 = xp.where(small, t, xp.sin(t * omega) / s)

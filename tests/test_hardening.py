@@ -415,3 +415,18 @@ REFUSED_AT_THE_EDGES = [
 def test_results_beyond_the_float_range_are_refused_by_name(call, message):
     with pytest.raises(ValueError, match=message), np.errstate(all="raise"):
         call()
+
+
+def test_slerp_far_outside_its_keys():
+    """Extrapolation is along the great circle, to about |t|·1e-16; the linear blend is used
+    only while |t| Ω is tiny; beyond 2⁵², where 1 − t is not exact, t is refused."""
+    q1 = Quaternion.from_axis_angle([0, 0, 1], 2e-10)  # Ω = 1e-10 on the sphere
+    for t in (1e3, 1e6, 1e12):
+        want = Quaternion.from_axis_angle([0, 0, 1], 2e-10 * t).to_array()
+        got = rot.slerp(Quaternion(), q1, t).to_array()
+        assert np.abs(got - want).max() <= 4 * t * 1e-16, t
+    same = rot.slerp(Quaternion(), Quaternion(), np.array([2.0**52, -3.0, 0.5]))
+    assert np.array_equal(same.to_array(), np.tile([1.0, 0, 0, 0], (3, 1)))
+    for t in (2.0**53, np.array([0.5, -1e20])):
+        with pytest.raises(ValueError, match="2\\*\\*52"):
+            rot.slerp(Quaternion(), Quaternion(0, 1, 0, 0), t)
