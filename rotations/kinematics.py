@@ -169,8 +169,16 @@ def _keys(times, keys) -> tuple[np.ndarray, np.ndarray]:
         raise ValueError(f"times must be one-dimensional, got shape {T.shape}")
     if len(T) < 2:
         raise ValueError(f"a path needs at least two keys, got {len(T)}")
-    if not np.all(np.diff(T) > 0):
+    with np.errstate(over="ignore"):
+        steps, span = np.diff(T), T[-1] - T[0]
+    if not np.all(steps > 0):
         raise ValueError("times must be strictly increasing")
+    if not (np.all(np.isfinite(steps)) and np.isfinite(span)):
+        raise ValueError(
+            "the time between keys overflows the floating-point range (about 1.8e308); "
+            "shift or rescale the times"
+        )
+
     if not isinstance(keys, Quaternion):
         raise TypeError(f"keys must be a Quaternion batch, got {type(keys).__name__}")
     if keys.shape != T.shape:
@@ -225,8 +233,9 @@ def interpolate(
     Raises
     ------
     ValueError
-        For fewer than two keys, times that are not strictly increasing, a ``t`` outside the
-        times, an unknown method, or bad shapes.
+        For fewer than two keys, times that are not strictly increasing or whose differences
+        overflow (squad: steps that differ by more than 1e300), a ``t`` outside the times, an
+        unknown method, or bad shapes.
 
     Examples
     --------
@@ -260,6 +269,10 @@ def interpolate(
 def _control_points(T: np.ndarray, K: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Squad's control points: a_i leaving key i, b_{i+1} arriving at key i + 1; (4, n − 1)."""
     dt = np.diff(T)
+    with np.errstate(over="ignore"):
+        spread = dt.max() / dt.min()
+    if spread > 1e300:  # the ratios of neighbouring steps would overflow or underflow
+        raise ValueError("squad: the steps between keys differ by more than 1e300")
     rel = _hamilton(XNP, K[0, :-1], -K[1, :-1], -K[2, :-1], -K[3, :-1], *K[:, 1:])
     L = np.stack(_log(XNP, *rel)[1:])  # (3, n − 1): the half rotation vectors of the segments
     V = L / dt

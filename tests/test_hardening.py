@@ -430,3 +430,18 @@ def test_slerp_far_outside_its_keys():
     for t in (2.0**53, np.array([0.5, -1e20])):
         with pytest.raises(ValueError, match="2\\*\\*52"):
             rot.slerp(Quaternion(), Quaternion(0, 1, 0, 0), t)
+
+
+def test_key_times_whose_differences_leave_the_floats_are_refused():
+    keys2 = Quaternion.from_axis_angle([0, 0, 1], np.array([0.0, 1.0]))
+    keys3 = Quaternion.from_axis_angle([0, 0, 1], np.array([0.0, 1.0, 2.0]))
+    with np.errstate(all="raise"):
+        for times, keys, method in (([-1e308, 1e308], keys2, "slerp"),
+                                    ([-1e308, 0, 1e308], keys3, "squad")):  # fmt: skip
+            with pytest.raises(ValueError, match="overflows"):
+                rot.interpolate(times, keys, 0.0, method)
+        with pytest.raises(ValueError, match="1e300"):
+            rot.interpolate([0, 1e-200, 1e200], keys3, 5e199, "squad")
+        # slerp takes them: each segment on its own
+        half = rot.interpolate([0, 1e-200, 1e200], keys3, 5e199)
+    assert same_up_to_sign(half.to_array(), Quaternion.from_axis_angle([0, 0, 1], 1.5).to_array())
