@@ -313,7 +313,16 @@ class Quaternion:
                 raise ZeroDivisionError("quaternion divided by zero")
         elif s == 0:
             raise ZeroDivisionError("quaternion divided by zero")
-        return self._scaled(1 / s)
+        if is_symbolic(s) or self.symbolic:
+            return self._scaled(1 / s)
+        if s.ndim == 0:
+            s = float(s)
+        try:  # each component by s (1 / s alone may overflow while q / s does not)
+            with np.errstate(over="ignore"):
+                quotient = self._like(self.a / s, self.b / s, self.c / s, self.d / s)
+        except OverflowError:  # Python floats raise where numpy gives inf
+            _overflowed("q / s")
+        return _finite(quotient, "q / s")
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Quaternion):

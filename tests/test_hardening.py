@@ -445,3 +445,11 @@ def test_key_times_whose_differences_leave_the_floats_are_refused():
         # slerp takes them: each segment on its own
         half = rot.interpolate([0, 1e-200, 1e200], keys3, 5e199)
     assert same_up_to_sign(half.to_array(), Quaternion.from_axis_angle([0, 0, 1], 1.5).to_array())
+
+
+def test_division_by_a_tiny_scalar_divides_each_component():
+    # 1 / 1e-310 overflows, 1e-10 / 1e-310 = 1e300 does not
+    assert (Quaternion(1e-10, 0, 0, 0) / 1e-310).a == 1e-10 / 1e-310
+    assert (Quaternion(3.0, 0, 0, 0) / 7.0).a == 3.0 / 7.0  # one rounding, not two
+    with pytest.raises(ValueError, match="q / s overflows"):
+        Quaternion(np.full(2, 1e300), 0, 0, 0) / 1e-300
