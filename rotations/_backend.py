@@ -37,6 +37,13 @@ def sympy():
 
 def as_finite(x: Any, name: str) -> np.ndarray:
     """``x`` as a float array; NaN, inf, complex numbers and strings are errors."""
+    arr = _as_real(x, name)
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} contains NaN or inf; expected finite real numbers")
+    return arr
+
+
+def _as_real(x: Any, name: str) -> np.ndarray:
     try:
         arr = np.asarray(x)
     except (TypeError, ValueError) as exc:
@@ -52,10 +59,7 @@ def as_finite(x: Any, name: str) -> np.ndarray:
                 "taken as single sympy expressions, not as arrays"
             )
         raise ValueError(f"{name} must be real numbers, got {x!r:.80}")
-    arr = arr.astype(float, copy=False)
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} contains NaN or inf; expected finite real numbers")
-    return arr
+    return arr.astype(float, copy=False)
 
 
 _REAL_TYPES = (float, int, np.float64, np.float32, np.int64, np.int32)

@@ -561,41 +561,51 @@ class Quaternion:
         >>> Quaternion.from_axis_angle([0, 0, 1], np.pi / 2).rotate([1, 0, 0]).round(12)
         array([0., 1., 0.])
         """
-        out = self._rotate(v)
-        if self.symbolic or is_symbolic(v):
+        out, finite = self._rotate(v)
+        if finite:
             return out
+        # a product in the kernel overflowed (huge v, or huge q times large v): rotate v
+        # scaled by a power of two to entries below 1 (exact), and scale back if that fits
+        x = np.asarray(v, dtype=float)
+        f = math.ldexp(1.0, min(1000, -math.frexp(float(np.max(np.abs(x))))[1]))
         with np.errstate(over="ignore", invalid="ignore"):
-            if math.isfinite(out.sum()):
-                return out
-        # the products in the kernel reach 3 |v|: for |v| near the float range, rotate v / 4
-        # (exact), and scale back if the rotated vectors fit (finite sums of huge values
-        # overflow too: those come here, and come out the same)
-        with np.errstate(over="ignore"):
-            out = 4.0 * self._rotate(np.asarray(v, dtype=float) * 0.25)
+            out = self._rotate(x * f)[0] / f
         if not np.isfinite(out).all():
             raise ValueError("the rotated vectors overflow the floating-point range")
         return out
 
-    def _rotate(self, v):
+    def _rotate(self, v) -> tuple:
+        """The rotated vectors, and whether they are surely finite (a finite sum of each
+        block's results proves it; symbols are)."""
         if type(self.a) is float:
             x = finite_floats(v, 3)
             if x is not None:  # one rotation of one vector: Python floats
-                return np.array(_rotated(PY, *self.components(), *x))
+                r = _rotated(PY, *self.components(), *x)
+                return np.array(r), all(map(math.isfinite, r))
         if self.symbolic or is_symbolic(v):
             x = [sympy().sympify(e) for e in v]
             if len(x) != 3:
                 raise ValueError(f"v must have 3 components, got {len(x)}")
             comps = [sympy().sympify(e) for e in self.components()]
-            return sympy().Matrix(_rotated(SP, *comps, *x))
+            return sympy().Matrix(_rotated(SP, *comps, *x)), True
         x = as_finite(v, "v")
         trailing_shape(x, (3,), "v")
         if self.shape == () and x.ndim == 1:
-            return np.array(_rotated(PY, *self.components(), *x.tolist()))
+            r = _rotated(PY, *self.components(), *x.tolist())
+            return np.array(r), all(map(math.isfinite, r))
         shape = np.broadcast_shapes(self.shape, x.shape[:-1])
         ins = [flat_or_scalar(c, shape) for c in self.components()] + [
             flat_or_scalar(x[..., k], shape) for k in range(3)
         ]
-        return blocked(lambda *y: _rotated(NP, *y), ins, 3, False, shape, invalid=True)
+        sums = []  # per block, while its results are in cache
+
+        def kernel(*y):
+            r = _rotated(NP, *y)
+            sums.append(sum(float(c.sum()) for c in r))
+            return r
+
+        out = blocked(kernel, ins, 3, False, shape, invalid=True)
+        return out, all(map(math.isfinite, sums))
 
     def to_axis_angle(self):
         r"""Axis and angle of the rotation, read off the components as in the notes.

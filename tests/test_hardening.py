@@ -347,6 +347,8 @@ RIGHT_AT_THE_EDGES = [
     ("rotate a huge vector", lambda: Quaternion(0, 0, 0, 1).rotate([1e308, 0, 0]), [-1e308, 0, 0]),
     ("rotate huge vectors", lambda: Quaternion(1, 0, 0, 1).rotate([[1.7e308, 1.7e308, 0]] * 2),
      [[-1.7e308, 1.7e308, 0]] * 2),
+    ("rotate by a huge q", lambda: Quaternion(1e150, 0, 0, 1e150).rotate([[1e160, 0, 0]] * 2),
+     [[0, 1e160, 0]] * 2),
     ("rotate huge vectors a third of a turn", lambda: Quaternion(1, 1, 1, 1)
      .rotate([1.7e308, 1.7e308, 1.7e308]), [1.7e308] * 3),
     ("mean, huge weights", lambda: rot.mean(QUARTER_Z, [1e308] * 3),
