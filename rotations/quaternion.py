@@ -313,9 +313,9 @@ class Quaternion:
                 raise ZeroDivisionError("quaternion divided by zero")
         elif s == 0:
             raise ZeroDivisionError("quaternion divided by zero")
-        if is_symbolic(s) or self.symbolic:
-            return self._scaled(1 / s)
-        if s.ndim == 0:
+        if is_symbolic(s) and not self.symbolic:
+            return Quaternion(*(x / s for x in self.components()))
+        if isinstance(s, np.ndarray) and s.ndim == 0:
             s = float(s)
         try:  # each component by s (1 / s alone may overflow while q / s does not)
             with np.errstate(over="ignore"):
