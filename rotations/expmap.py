@@ -91,6 +91,8 @@ class _XSymbolic(type(SP)):
 
 XSP = _XSymbolic()
 
+# the largest |t| of q ** t: t φ stays a float for every angle φ ∈ [0, π]
+_T_MAX = np.finfo(float).max / math.pi
 # exp(a) overflows above log(largest float)
 _EXP_MAX = math.log(np.finfo(float).max)
 
@@ -113,10 +115,19 @@ def run(kernel, comps, shape, count, symbolic=False, **branches):
 
 
 def _length(xp, x, y, z):
-    """|(x, y, z)|, rescaled by a power of two where the squares would leave the float range."""
+    """|(x, y, z)|, rescaled by a power of two where the squares would leave the float range;
+    a length beyond the floats (only possible where they were rescaled) is refused."""
     f, x, y, z, n2 = _scaled(xp, x, y, z)
     s = xp.sqrt(n2)
-    return s if type(f) is int else s / f  # f is the int 1 unless the squares were rescaled
+    if type(f) is int:  # f is the int 1 unless the squares were rescaled
+        return s
+    s = s / f
+    if xp.any(s == math.inf):
+        raise ValueError(
+            "the length of a vector overflows the floating-point range (about 1.8e308); "
+            "for a rotation vector, reduce its angle modulo 2π first"
+        )
+    return s
 
 
 def _exp(xp, a, b, c, d, real=None) -> tuple:
@@ -126,10 +137,6 @@ def _exp(xp, a, b, c, d, real=None) -> tuple:
     0 · v = 0, the limit.
     """
     s = _length(xp, b, c, d)
-    if xp.any(s == math.inf):
-        raise ValueError(
-            "exp: the length of the vector part overflows the floating-point range (about 1.8e308)"
-        )
     if real is None:
         real = s == 0
     e = xp.exp(a)
@@ -182,10 +189,7 @@ def _power(xp, a, b, c, d, t, real=None) -> tuple:
         )
     phi = xp.atan2(s, a)
     m = n2 ** (t / 2) / f**t  # |q|^t
-    angle = t * phi
-    if xp.any(abs(angle) == math.inf):
-        raise ValueError("q ** t: t times the angle of q overflows the floating-point range")
-    cos, sin = xp.cos_sin(angle)
+    cos, sin = xp.cos_sin(t * phi)
     k, r = m * sin, xp.where(real, 1, s)  # the direction v / |v| first, as in _log
     return m * cos, k * (b / r), k * (c / r), k * (d / r)
 
@@ -197,11 +201,6 @@ def _rotvec_quaternion(xp, x, y, z, zero=None) -> tuple:
     v ≠ 0, θ > 0 however small v is (the length is rescaled), and sin(θ/2)/θ keeps all digits.
     """
     theta = _length(xp, x, y, z)
-    if xp.any(theta == math.inf):
-        raise ValueError(
-            "the rotation vector's length overflows the floating-point range (about 1.8e308); "
-            "reduce its angle modulo 2π first"
-        )
     if zero is None:
         zero = theta == 0
     cos, sin = xp.cos_sin(theta / 2)
@@ -371,6 +370,8 @@ def power(q: Quaternion, t) -> Quaternion:
         out = run(_power, (*q.components(), t), (), 4, True)
         return Quaternion._new(*out, True)
     t = as_finite(t, "exponent t")
+    if t.size and np.max(np.abs(t)) > _T_MAX:  # t φ, φ ≤ π, would overflow
+        raise ValueError("q ** t: t times the angle of q overflows the floating-point range")
     shape = np.broadcast_shapes(q.shape, t.shape)
     try:
         out = run(_power, (*q.components(), t), shape, 4)

@@ -18,7 +18,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._backend import BLOCK, as_finite, blocked, trailing_shape
+from ._backend import BLOCK, _power_of_two_scale, as_finite, blocked, trailing_shape
 from .expmap import XNP, XPY
 from .quaternion import Quaternion, _canonical, _nonzero, _scaled
 
@@ -103,14 +103,13 @@ def _weights(weights, n: int, shape: tuple, what: str) -> np.ndarray:
         raise ValueError("weights must be nonnegative")
     if not np.any(w > 0):
         raise ValueError("weights are all zero: nothing to average")
-    return w.reshape(-1) * _power_of_two(w)  # exact; the results do not depend on the scale
+    return w.reshape(-1) * _unit_scale(w)  # exact; the results do not depend on the scale
 
 
-def _power_of_two(x: np.ndarray) -> float:
-    """2⁻ᵏ with the largest |x| in [1/2, 1) after the scaling (1 for zeros): an exact scale
-    under which sums of products neither overflow nor underflow."""
-    m = float(np.max(np.abs(x))) if x.size else 0.0
-    return math.ldexp(1.0, min(1000, -math.frexp(m)[1])) if m else 1.0  # 2¹⁰⁰⁰ at most
+def _unit_scale(x: np.ndarray) -> float:
+    """The power of two that brings the largest |x| into [1/2, 1) (exact): sums of products
+    of the scaled values neither overflow nor underflow."""
+    return float(_power_of_two_scale(np.max(np.abs(x))))
 
 
 # --- public functions ------------------------------------------------------------------------
@@ -304,14 +303,14 @@ def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None):
     # Σ w a bᵀ of a and b each scaled by a power of two (exact): its top eigenvector, the
     # answer, does not depend on the scale, and tiny or huge vectors neither underflow nor
     # overflow in the products
-    As, Bs = A * _power_of_two(A), B * _power_of_two(B)
+    As, Bs = A * _unit_scale(A), B * _unit_scale(B)
     Bw = (As * w[:, None]).T @ Bs
     K = np.array(_davenport(XPY, *Bw.ravel().tolist())).reshape(4, 4)
     top, _ = _top_eigenvector(K)
     q = _unit_quaternion(top)
     # the root of Σ w |a − R b|², on the residuals scaled by a power of two, then scaled back
     residual = A - q.rotate(B)
-    f = _power_of_two(residual)
+    f = _unit_scale(residual)
     r2 = np.einsum("ij,ij->i", residual * f, residual * f)
     wmax = 1.0 if scale is None else float(np.max(scale))
     back = math.sqrt(wmax) / math.sqrt(float(np.max(w))) / f  # the scales undone

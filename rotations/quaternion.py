@@ -24,6 +24,7 @@ from ._backend import (
     NP,
     PY,
     SP,
+    _power_of_two_scale,
     as_finite,
     assemble,
     blocked,
@@ -567,7 +568,7 @@ class Quaternion:
         # a product in the kernel overflowed (huge v, or huge q times large v): rotate v
         # scaled by a power of two to entries below 1 (exact), and scale back if that fits
         x = np.asarray(v, dtype=float)
-        f = math.ldexp(1.0, min(1000, -math.frexp(float(np.max(np.abs(x))))[1]))
+        f = float(_power_of_two_scale(np.max(np.abs(x))))
         with np.errstate(over="ignore", invalid="ignore"):
             out = self._rotate(x * f)[0] / f
         if not np.isfinite(out).all():

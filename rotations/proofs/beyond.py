@@ -105,7 +105,7 @@ def kernel_slerp(q0: Quaternion, q1: Quaternion, t, **branch) -> Quaternion:
     covers=("slerp",),
 )
 def _():
-    q0, q1 = (Quaternion(*sp.symbols(f"a{k} b{k} c{k} d{k}")) for k in "xy")
+    q0, q1 = quat("x"), quat("y")
     u0, u1 = q0.normalized(), q1.normalized()
     out = []
     for flip, target in ((False, u1), (True, -u1)):
@@ -123,7 +123,7 @@ def _():
     covers=("slerp",),
 )
 def _():
-    q0, q1 = (Quaternion(*sp.symbols(f"a{k} b{k} c{k} d{k}")) for k in "xy")
+    q0, q1 = quat("x"), quat("y")
     got = kernel_slerp(q0, q1, T, small=False, omega=OMEGA)  # the kernel decides the branch
     pieces = set().union(*(sp.sympify(x).atoms(sp.Piecewise) for x in got.components()))
     conditions = {c for pw in pieces for _, c in pw.args if c is not sp.true}
@@ -143,7 +143,7 @@ def _():
     covers=("slerp",),
 )
 def _():
-    q0, q1 = (Quaternion(*sp.symbols(f"a{k} b{k} c{k} d{k}")) for k in "xy")
+    q0, q1 = quat("x"), quat("y")
     u0, u1 = q0.normalized(), q1.normalized()
     blend = (1 - T) * u0 + T * u1
     got = kernel_slerp(q0, q1, T, flip=False, small=True)
@@ -161,7 +161,7 @@ def _():
 def _():
     from ..quaternion import _slerp_angle
 
-    q0, q1 = (Quaternion(*sp.symbols(f"a{k} b{k} c{k} d{k}")) for k in "xy")
+    q0, q1 = quat("x"), quat("y")
     omega, _ = _slerp_angle(SP, *q0.components(), *q1.components())
     residual = tidy_roots(sp.expand_trig(sp.cos(omega))) - q0.dot(q1)
     return Goal(residual, (unit_relation(q0), unit_relation(q1)))
