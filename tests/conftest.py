@@ -3,6 +3,7 @@
 import itertools
 import math
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -97,3 +98,26 @@ def built_book(tmp_path_factory):
     subprocess.run(pre, check=True, capture_output=True, timeout=1800)
     result = build_book(ROOT, out, "-W", "-n", "--keep-going")
     return result, out / "_build" / "html"
+
+
+# Debian's Chromium, driven by both browser tests (the site's pages and JupyterLab)
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
+
+
+@pytest.fixture(scope="module")
+def chromium():
+    if not Path(CHROMIUM).exists():
+        if os.environ.get("CI"):
+            pytest.fail("chromium is missing; .ci/run installs Debian's chromium package")
+        pytest.skip("no chromium on this machine (apt-get install chromium)")
+    pytest.importorskip("playwright.sync_api")
+    return CHROMIUM

@@ -19,9 +19,8 @@ import urllib.request
 from pathlib import Path
 
 import pytest
-from conftest import ROOT
+from conftest import CHROMIUM, CHROMIUM_ARGS, ROOT
 
-CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 ARTIFACTS = ROOT / "_build" / "test-artifacts"
 CHAPTER = "quaternion-properties.md"
 SECOND = "matrices.md"  # opened with a double-click in the file browser
@@ -57,13 +56,8 @@ def _server_info(path: Path) -> dict | None:
 
 
 @pytest.fixture(scope="module")
-def lab(tmp_path_factory):
+def lab(tmp_path_factory, chromium):
     """``jupyter lab`` on 127.0.0.1, a port the system picks, a token; stopped at the end."""
-    if not Path(CHROMIUM).exists():
-        if os.environ.get("CI"):
-            pytest.fail("chromium is missing; .ci/run installs Debian's chromium package")
-        pytest.skip("no chromium on this machine (apt-get install chromium)")
-    pytest.importorskip("playwright.sync_api")
     tmp = tmp_path_factory.mktemp("lab")
     root = tmp / "book"
     shutil.copytree(ROOT / "book", root, ignore=shutil.ignore_patterns("__pycache__"))
@@ -129,15 +123,7 @@ def page(lab):
     with sync_playwright() as p:
         browser = p.chromium.launch(
             executable_path=CHROMIUM,
-            args=[
-                "--no-sandbox",
-                "--disable-gpu",
-                "--disable-quic",
-                "--no-first-run",
-                "--disable-background-networking",
-                "--disable-component-update",
-                "--disable-sync",
-            ],  # fmt: skip
+            args=CHROMIUM_ARGS,
         )
         context = browser.new_context(viewport={"width": 1400, "height": 1000})
         outside = []

@@ -130,19 +130,21 @@ class Flip(ast.NodeTransformer):
 
     def visit_BinOp(self, node):
         self.generic_visit(node)
-        if isinstance(node.op, (ast.Add, ast.Sub)) and not _is_text(node) and self._hit():
-            before = ast.unparse(node)
-            node.op = ast.Sub() if isinstance(node.op, ast.Add) else ast.Add()
-            self.done = (node.lineno, before, ast.unparse(node))
+        if not _is_text(node):
+            self._flip(node)
         return node
 
     def visit_AugAssign(self, node):
         self.generic_visit(node)
+        self._flip(node)
+        return node
+
+    def _flip(self, node) -> None:
+        """+ to − or − to +, if this is the site to mutate."""
         if isinstance(node.op, (ast.Add, ast.Sub)) and self._hit():
             before = ast.unparse(node)
             node.op = ast.Sub() if isinstance(node.op, ast.Add) else ast.Add()
             self.done = (node.lineno, before, ast.unparse(node))
-        return node
 
     def visit_UnaryOp(self, node):
         self.generic_visit(node)
