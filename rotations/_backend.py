@@ -38,7 +38,7 @@ def sympy():
 def as_finite(x: Any, name: str) -> np.ndarray:
     """``x`` as a float array; NaN, inf, complex numbers and strings are errors."""
     arr = _as_real(x, name)
-    if not np.all(np.isfinite(arr)):
+    if not np.isfinite(arr).all():  # the method: np.all's dispatch costs as much again
         raise ValueError(f"{name} contains NaN or inf; expected finite real numbers")
     return arr
 
@@ -225,6 +225,7 @@ class PY:
         return x if cond else y
 
     any = staticmethod(bool)
+    all = staticmethod(bool)
 
     @staticmethod
     def argmax(*values):
@@ -245,8 +246,10 @@ class PY:
         return math.pi - (math.pi - x) % (2.0 * math.pi)
 
     @staticmethod
-    def out_of_range(n2) -> bool:
-        return not _TINY <= n2 <= _HUGE
+    def normal_squares(squares, x):
+        """``squares(*x)`` if it needs no rescaling (in range, or x exactly 0), else None."""
+        n2 = squares(*x)
+        return n2 if _TINY <= n2 <= _HUGE or n2 == 0.0 and not any(x) else None
 
     @staticmethod
     def rescale(*values):
@@ -295,6 +298,10 @@ class NP:
     sqrt, cos, sin, atan2, pi = np.sqrt, np.cos, np.sin, np.arctan2, np.pi
 
     any = staticmethod(np.any)
+
+    @staticmethod
+    def all(x) -> bool:
+        return bool(x.all())  # the method: np.all's dispatch costs as much again
 
     @staticmethod
     def where(cond, x, y):
@@ -356,9 +363,29 @@ class NP:
         return np.where(y > np.pi, y - turn, y)
 
     @staticmethod
-    def out_of_range(n2) -> bool:
-        # two reductions over the block; the rescaling itself is rare
-        return not (n2.min() >= _TINY and n2.max() <= _HUGE)
+    def normal_squares(squares, x):
+        """``squares(*x)`` if no square and no sum underflowed or overflowed, else None.
+
+        numpy reads the processor's flags after each operation, so this costs no pass over
+        the block (a range check costs two, and a block with a zero vector fails it). Then
+        |x|² is 0 only for x = 0 (whose squares are exact), else a normal float with all its
+        digits: its square root has them too, and 1/|x|² and 2/|x|² are at most 2¹⁰²³, and
+        lose at most 2 ulp as subnormals for |x|² > 2¹⁰²² (|x| > 6.7e153). A harmless
+        underflow (1e-200 next to 1) only costs a rescaling.
+        """
+        try:
+            if _extobj_contextvar is None:  # pragma: no cover - numpy 1.26
+                with np.errstate(over="raise", under="raise"):
+                    return squares(*x)
+            token = _extobj_contextvar.set(_ignoring(over="raise", under="raise"))
+            try:
+                return squares(*x)
+            finally:
+                _extobj_contextvar.reset(token)
+        except FloatingPointError as error:
+            if not (is_overflow(error) or str(error).startswith("underflow")):
+                raise
+            return None
 
     @staticmethod
     def rescale(*values):
@@ -369,9 +396,9 @@ class NP:
 class _Symbolic:
     """Symbolic namespace: sympy, exact. Branches must be named by the caller.
 
-    Exact arithmetic neither overflows nor underflows, so :meth:`out_of_range` is always
-    false, and :meth:`wrap` keeps an angle as it is (the numeric namespaces only add a
-    multiple of 2π, which changes no sine or cosine).
+    Exact arithmetic neither overflows nor underflows, so :meth:`normal_squares` never asks
+    for a rescaling, and :meth:`wrap` keeps an angle as it is (the numeric namespaces only
+    add a multiple of 2π, which changes no sine or cosine).
     """
 
     @staticmethod
@@ -401,6 +428,10 @@ class _Symbolic:
         return sympy().Piecewise((x, cond), (y, True))
 
     @staticmethod
+    def all(x) -> bool:
+        return x != 0  # of |x|²: 0 only where it is 0 (a symbolic norm is taken as nonzero)
+
+    @staticmethod
     def any(x) -> bool:
         if x is True or x is False:
             return x
@@ -427,8 +458,8 @@ class _Symbolic:
         return x
 
     @staticmethod
-    def out_of_range(n2) -> bool:
-        return False
+    def normal_squares(squares, x):
+        return squares(*x)
 
     @staticmethod
     def rescale(*values):
@@ -447,19 +478,21 @@ def namespace(*values):
     return SP if is_symbolic(*values) else PY
 
 
-_IGNORING: dict = {}  # (the caller's error state, invalid) -> the same with them ignored
+_IGNORING: dict = {}  # (the caller's state, invalid, over, under) -> the state for kernels
 
 
-def _ignoring(invalid: bool = False):
-    """The caller's floating-point error state with overflow (and, with ``invalid``, invalid
-    operations) ignored; made once per state of the caller, as np.errstate makes it per call."""
+def _ignoring(invalid: bool = False, over: str = "ignore", under: str | None = None):
+    """The caller's floating-point error state with overflow ignored (or, with ``over="raise"``,
+    raising FloatingPointError) and, with ``invalid``, invalid operations ignored (``under``
+    sets underflow); made once per state of the caller, as np.errstate makes it per call."""
     current = _extobj_contextvar.get()
-    extobj = _IGNORING.get((current, invalid))
+    key = (current, invalid, over, under)
+    extobj = _IGNORING.get(key)
     if extobj is None:
-        extobj = _make_extobj(over="ignore", invalid="ignore" if invalid else None)
+        extobj = _make_extobj(over=over, invalid="ignore" if invalid else None, under=under)
         if len(_IGNORING) > 64:  # a caller that makes new error states all the time
             _IGNORING.clear()
-        _IGNORING[current, invalid] = extobj
+        _IGNORING[key] = extobj
     return extobj
 
 
@@ -487,20 +520,28 @@ class ignore_overflow:  # noqa: N801 - used like np.errstate
             _extobj_contextvar.reset(self.token)
 
 
-def run_ignoring_overflow(kernel, inputs, invalid: bool = False):
-    """``kernel(*inputs)`` with overflow ignored (the fast form of :class:`ignore_overflow`)."""
+def run_ignoring_overflow(kernel, inputs, invalid: bool = False, over: str = "ignore"):
+    """``kernel(*inputs)`` with overflow ignored (the fast form of :class:`ignore_overflow`),
+    or with ``over="raise"`` seen for free: numpy reads the processor's overflow flag after
+    every operation, and raises FloatingPointError."""
     if _extobj_contextvar is None:  # pragma: no cover - numpy 1.26
-        with np.errstate(over="ignore", invalid="ignore" if invalid else None):
+        with np.errstate(over=over, invalid="ignore" if invalid else None):
             return kernel(*inputs)
-    token = _extobj_contextvar.set(_ignoring(invalid))
+    token = _extobj_contextvar.set(_ignoring(invalid, over))
     try:
         return kernel(*inputs)
     finally:
         _extobj_contextvar.reset(token)
 
 
+def is_overflow(error: FloatingPointError) -> bool:
+    """Whether numpy raised ``error`` for an overflow (``over="raise"``), not for another
+    error the caller's own state raises on (an underflow with ``under="raise"``)."""
+    return str(error).startswith("overflow")
+
+
 def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=None,
-            block: int | None = None, invalid: bool = False):  # fmt: skip
+            block: int | None = None, invalid: bool = False, over: str = "ignore"):  # fmt: skip
     """Run ``kernel`` over flat, equally long input arrays (or scalars), block by block.
 
     Returns an array ``(count, *shape)`` (structure of arrays) if ``soa``, else
@@ -508,7 +549,8 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
     batches are shared among :data:`THREADS` worker threads: numpy releases the GIL inside
     its loops, so the blocks of different threads run at the same time. A batch of one
     block runs in the calling thread, with no buffer. An overflow gives inf without a warning
-    (the kernels rescale, the callers refuse), and so does inf − inf with ``invalid``.
+    (the kernels rescale, the callers refuse), and so does inf − inf with ``invalid``; with
+    ``over="raise"`` an overflow raises FloatingPointError instead.
     """
     n = math.prod(shape)
     if block is None:
@@ -517,7 +559,7 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
     else:
         workers = min(THREADS, n // (2 * block))
     if 0 < n <= block:  # an overflowing |q|² is rescaled by the kernel
-        values = run_ignoring_overflow(kernel, inputs, invalid)
+        values = run_ignoring_overflow(kernel, inputs, invalid, over)
         if soa:
             out = np.empty((count, n))
             for j, v in enumerate(values):
@@ -536,7 +578,7 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
     out = np.empty((count, n)) if soa else np.empty((n, count))
 
     def run(first: int, step: int) -> None:
-        run_ignoring_overflow(blocks, (first, step), invalid)
+        run_ignoring_overflow(blocks, (first, step), invalid, over)
 
     sliced = [isinstance(x, np.ndarray) for x in inputs]  # scalars go in whole
 

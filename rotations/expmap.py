@@ -44,7 +44,6 @@ from .quaternion import (
     _from_matrices,
     _hamilton,
     _matrix_entries,
-    _nonzero,
     _rows,
     _scaled,
     _symbolic_vector,
@@ -152,8 +151,7 @@ def _log(xp, a, b, c, d, real=None) -> tuple:
     Computed on f q (f a power of two, 1 unless |q|² leaves the float range): the angle and
     the direction do not change, and ln|q| = ½ ln|f q|² − ln f.
     """
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
-    _nonzero(n2, "logarithm")
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="logarithm")
     s = _length(xp, b, c, d)
     if real is None:
         real = s == 0
@@ -177,8 +175,7 @@ def _power(xp, a, b, c, d, t, real=None) -> tuple:
     and the real part |q|^t cos(tφ) is the power of a real number (for a negative one,
     cos(tπ) = (−1)^t, defined for integers t only).
     """
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
-    _nonzero(n2, "logarithm (q ** t is exp(t log q))")
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="logarithm (q ** t is exp(t log q))")
     s = _length(xp, b, c, d)
     if real is None:
         real = s == 0
@@ -214,8 +211,7 @@ def _quaternion_rotvec(xp, a, b, c, d, negative=None, real=None) -> tuple:
     Branch ``negative`` (a < 0): the rotation vector of −q, the same rotation. Branch
     ``real`` (v = 0): the division by |v| = 0 is replaced by one, giving 0.
     """
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
-    _nonzero(n2, "rotation")
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="rotation")
     s = _length(xp, b, c, d)
     if negative is None:
         negative = a < 0
@@ -233,10 +229,8 @@ def _rotvec_matrix(xp, x, y, z, zero=None) -> tuple:
 
 def _angle_between(xp, a1, b1, c1, d1, a2, b2, c2, d2, negative=None) -> tuple:
     r"""θ = 2 atan2(|r⃗|, |r₀|) ∈ [0, π] for r = q* p. Branch ``negative``: r₀ < 0 (r → −r)."""
-    _, a1, b1, c1, d1, n1 = _scaled(xp, a1, b1, c1, d1)
-    _, a2, b2, c2, d2, n2 = _scaled(xp, a2, b2, c2, d2)
-    _nonzero(n1, "rotation")
-    _nonzero(n2, "rotation")
+    _, a1, b1, c1, d1, n1 = _scaled(xp, a1, b1, c1, d1, zero="rotation")
+    _, a2, b2, c2, d2, n2 = _scaled(xp, a2, b2, c2, d2, zero="rotation")
     w, x, y, z = _hamilton(xp, a1, -b1, -c1, -d1, a2, b2, c2, d2)
     if negative is None:
         negative = w < 0

@@ -147,8 +147,14 @@ def integrate_angular_velocity(
     if np.any(step <= 0):
         raise ValueError("dt must be positive: a step lasts a positive time")
     batch = np.broadcast_shapes(q0.shape, w.shape[1:-1])
-    with np.errstate(over="ignore"):  # a step too long is refused by name in the kernel
-        rv = w * step.reshape((-1,) + (1,) * (w.ndim - 1)) if step.ndim else w * float(step)
+    try:
+        with np.errstate(over="raise"):
+            rv = w * step.reshape((-1,) + (1,) * (w.ndim - 1)) if step.ndim else w * float(step)
+    except FloatingPointError:
+        raise ValueError(
+            "a step omega * dt overflows the floating-point range (about 1.8e308), and so "
+            "does the length of its rotation vector; take shorter steps"
+        ) from None
     rv = np.broadcast_to(rv, (n, *batch, 3))
     first = [np.broadcast_to(c, batch) for c in start]
     if n == 0:
@@ -173,7 +179,7 @@ def _keys(times, keys) -> tuple[np.ndarray, np.ndarray]:
         steps, span = np.diff(T), T[-1] - T[0]
     if not np.all(steps > 0):
         raise ValueError("times must be strictly increasing")
-    if not (np.all(np.isfinite(steps)) and np.isfinite(span)):
+    if not (np.isfinite(steps).all() and np.isfinite(span)):
         raise ValueError(
             "the time between keys overflows the floating-point range (about 1.8e308); "
             "shift or rescale the times"

@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike
 
 from ._backend import BLOCK, _power_of_two_scale, as_finite, blocked, trailing_shape
 from .expmap import XNP, XPY
-from .quaternion import Quaternion, _canonical, _nonzero, _scaled
+from .quaternion import Quaternion, _canonical, _scaled
 
 __all__ = ["align_vectors", "mean", "random"]
 
@@ -37,8 +37,7 @@ def _shoemake(xp, u1, u2, u3) -> tuple:
 
 def _outer(xp, a, b, c, d) -> tuple:
     r"""The ten entries of :math:`q q^\mathsf{T} / |q|^2` on and above the diagonal, row by row."""
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
-    _nonzero(n2, "rotation")
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="rotation")
     r = 1 / n2
     ar, br, cr, dr = a * r, b * r, c * r, d * r
     return (a * ar, a * br, a * cr, a * dr,

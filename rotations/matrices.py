@@ -242,7 +242,7 @@ def _raise_defects(err, det, atol: float, R, name: str = "R") -> None:
     """ValueError naming what is wrong with R, if anything (NaN defects fail too)."""
     ok = err <= atol if isinstance(err, float) else bool(np.all(err <= atol))
     if not ok:
-        if not np.all(np.isfinite(np.asarray(R, dtype=float))):
+        if not np.isfinite(np.asarray(R, dtype=float)).all():
             raise ValueError(f"{name} contains NaN or inf; expected finite real numbers")
         raise ValueError(
             f"{name} is not orthogonal (max |RᵀR − I| = {np.max(err):.3g} > atol = {atol:g}); "

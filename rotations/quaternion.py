@@ -13,6 +13,7 @@ column vectors, and :math:`q` and :math:`-q` stand for the same rotation.
 from __future__ import annotations
 
 import math
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -33,6 +34,7 @@ from ._backend import (
     finite_floats,
     flat,
     flat_or_scalar,
+    is_overflow,
     is_symbolic,
     run_ignoring_overflow,
     sympy,
@@ -73,16 +75,6 @@ def _finite(q: Quaternion, what: str) -> Quaternion:
         if not ok:
             _overflowed(what)
     return q
-
-
-def _nonzero(n2, what: str) -> None:
-    """Refuse a zero norm, the one case with no inverse, unit or rotation."""
-    if type(n2) is float:
-        bad = n2 == 0.0
-    else:
-        bad = not n2.all() if isinstance(n2, np.ndarray) else n2 == 0
-    if bad:
-        raise ValueError(f"the zero quaternion has no {what}; expected a nonzero quaternion")
 
 
 def _scalar(x):
@@ -263,30 +255,19 @@ class Quaternion:
             if not all(map(math.isfinite, prod)):
                 _overflowed("q * p")
             return Quaternion._new(*prod, False)
-        # an overflow (to inf, or inf - inf) is refused
+        # an overflow is refused: numpy raises at the first one (then no product is finite)
         shape = s1 if s1 == s2 else np.broadcast_shapes(s1, s2)
-        if math.prod(shape) <= BLOCK_SMALL:  # one short block: the kernel on the components
-            prod = run_ignoring_overflow(_hamilton, (NP, *comps), invalid=True)
-            if not all(np.isfinite(v).all() for v in prod):
-                _overflowed("q * p")
-            return Quaternion._new(*prod, False)
-        # blockwise, one pass over the batch
-        overflowed = []
-
-        def kernel(*x):
-            prod = _hamilton(NP, *x)
-            # a finite sum of sums is a quick proof that no component is inf or NaN (huge
-            # finite components may overflow the sum: then each is looked at)
-            if not math.isfinite(sum(v.sum() for v in prod)) and not all(
-                np.isfinite(v).all() for v in prod
-            ):
-                overflowed.append(True)
-            return prod
-
-        ins = [flat_or_scalar(c, shape) for c in comps]
-        # a light kernel: long blocks, so that two threads overlap more than they wait
-        out = blocked(kernel, ins, 4, True, shape, block=2 * BLOCK, invalid=True)
-        if overflowed:
+        try:
+            if math.prod(shape) <= BLOCK_SMALL:  # one short block: the kernel on the components
+                prod = run_ignoring_overflow(_hamilton, (NP, *comps), over="raise")
+                return Quaternion._new(*prod, False)
+            ins = [flat_or_scalar(c, shape) for c in comps]
+            # a light kernel: long blocks, so that two threads overlap more than they wait
+            kernel = partial(_hamilton, NP)
+            out = blocked(kernel, ins, 4, True, shape, block=2 * BLOCK, over="raise")
+        except FloatingPointError as error:
+            if not is_overflow(error):
+                raise
             _overflowed("q * p")
         return Quaternion._new(out[0], out[1], out[2], out[3], False)
 
@@ -357,7 +338,7 @@ class Quaternion:
         if not isinstance(p, Quaternion):
             raise TypeError(f"dot() takes a Quaternion, got {type(p).__name__}")
         out = self.a * p.a + self.b * p.b + self.c * p.c + self.d * p.d
-        if not (self.symbolic or p.symbolic) and not np.all(np.isfinite(out)):
+        if not (self.symbolic or p.symbolic) and not np.isfinite(out).all():
             raise ValueError("q · p overflows the floating-point range; normalise the quaternions")
         return _scalar(out)
 
@@ -378,7 +359,7 @@ class Quaternion:
         5e+300
         """
         n = _scalar(self._evaluate(_norm, 1)[0])
-        if not self.symbolic and not np.all(np.isfinite(n)):
+        if not self.symbolic and not np.isfinite(n).all():
             raise ValueError("|q| overflows the floating-point range (about 1.8e308)")
         return n
 
@@ -538,8 +519,9 @@ class Quaternion:
             return assemble(_rows(_matrix_entries(SP, *self.components())), True)
         if type(self.a) is float or self.shape == ():  # a single one: Python floats
             return np.array(_matrix_entries(PY, *self.components())).reshape(3, 3)
-        comps = [flat(x, self.shape) for x in self.components()]
-        return blocked(lambda *x: _matrix_entries(NP, *x), comps, 9, False, self.shape, (3, 3))
+        shape = self.shape
+        comps = [flat(x, shape) for x in self.components()]
+        return blocked(partial(_matrix_entries, NP), comps, 9, False, shape, (3, 3))
 
     def rotate(self, v: ArrayLike):
         r"""Rotate vectors by the rotation :math:`q` stands for: :math:`v \mapsto q v q^* / |q|^2`.
@@ -570,14 +552,14 @@ class Quaternion:
         x = np.asarray(v, dtype=float)
         f = float(_power_of_two_scale(np.max(np.abs(x))))
         with np.errstate(over="ignore", invalid="ignore"):
-            out = self._rotate(x * f)[0] / f
+            out = self._rotate(x * f, over="ignore")[0] / f
         if not np.isfinite(out).all():
             raise ValueError("the rotated vectors overflow the floating-point range")
         return out
 
-    def _rotate(self, v) -> tuple:
-        """The rotated vectors, and whether they are surely finite (a finite sum of each
-        block's results proves it; symbols are)."""
+    def _rotate(self, v, over: str = "raise") -> tuple:
+        """The rotated vectors and whether they are surely finite (symbols are), or
+        ``(None, False)`` where a batch overflowed (with ``over="raise"``)."""
         if type(self.a) is float:
             x = finite_floats(v, 3)
             if x is not None:  # one rotation of one vector: Python floats
@@ -594,19 +576,20 @@ class Quaternion:
         if self.shape == () and x.ndim == 1:
             r = _rotated(PY, *self.components(), *x.tolist())
             return np.array(r), all(map(math.isfinite, r))
-        shape = np.broadcast_shapes(self.shape, x.shape[:-1])
+        shape, batch = self.shape, x.shape[:-1]
+        if shape != batch:
+            shape = np.broadcast_shapes(shape, batch)
         ins = [flat_or_scalar(c, shape) for c in self.components()] + [
             flat_or_scalar(x[..., k], shape) for k in range(3)
         ]
-        sums = []  # per block, while its results are in cache
-
-        def kernel(*y):
-            r = _rotated(NP, *y)
-            sums.append(sum(float(c.sum()) for c in r))
-            return r
-
-        out = blocked(kernel, ins, 3, False, shape, invalid=True)
-        return out, all(map(math.isfinite, sums))
+        # an overflow anywhere in the kernel raises at once (numpy reads the processor's
+        # flag); else every result is finite. A huge q, whose |q|² is rescaled, raises too
+        try:
+            return blocked(partial(_rotated, NP), ins, 3, False, shape, over=over), True
+        except FloatingPointError as error:
+            if not is_overflow(error):
+                raise
+            return None, False
 
     def to_axis_angle(self):
         r"""Axis and angle of the rotation, read off the components as in the notes.
@@ -991,12 +974,14 @@ def _rows(entries) -> list:
 # --- kernels: one formula each, for floats (PY), blocks of arrays (NP) and symbols (SP) ---
 
 
-def _nonzero(n2, what: str) -> None:
-    """Refuse a zero norm, the one case with no inverse, unit or rotation."""
+def _nonzero(n2, what: str, count: int = 4) -> None:
+    """Refuse a zero norm, the one case with no inverse, unit or rotation (or direction)."""
     if type(n2) is float:
         bad = n2 == 0.0
     else:
         bad = not n2.all() if isinstance(n2, np.ndarray) else n2 == 0
+    if bad and count == 3:
+        raise ValueError(f"{what} has zero length; expected a nonzero 3-vector")
     if bad:
         raise ValueError(f"the zero quaternion has no {what}; expected a nonzero quaternion")
 
@@ -1015,14 +1000,22 @@ def _squares(*x):
     return total
 
 
-def _scaled(xp, *x) -> tuple:
+def _scaled(xp, *x, zero: str | None = None) -> tuple:
     """``(f, f x₁, f x₂, …, |f x|²)`` with f = 1, or a power of two where |x|² would leave
-    the floating-point range (never on symbols)."""
-    n2 = _squares(*x)
-    if not xp.out_of_range(n2):
+    the floating-point range (never on symbols).
+
+    With ``zero`` (what a zero x has not, or for a 3-vector what it is), a zero x is refused,
+    only where the range check fails: passing it proves |x|² > 0. Without, x may be 0, and
+    an exact 0 needs no rescaling (no square underflowed).
+    """
+    n2 = xp.normal_squares(_squares, x)
+    if n2 is not None and (zero is None or xp.all(n2)):
         return (1, *x, n2)
     f, *y = xp.rescale(*x)
-    return (f, *y, _squares(*y))
+    n2 = _squares(*y)
+    if zero is not None:
+        _nonzero(n2, zero, len(x))
+    return (f, *y, n2)
 
 
 def _norm(xp, a, b, c, d) -> tuple:
@@ -1032,23 +1025,20 @@ def _norm(xp, a, b, c, d) -> tuple:
 
 def _inverse(xp, a, b, c, d) -> tuple:
     """q* / |q|² (computed on f q: q⁻¹ = f (f q)* / |f q|²)."""
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
-    _nonzero(n2, "inverse")
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="inverse")
     s = f / n2
     return a * s, -b * s, -c * s, -d * s
 
 
 def _normalized(xp, a, b, c, d) -> tuple:
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
-    _nonzero(n2, "direction (cannot normalise it)")
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="direction (cannot normalise it)")
     n = xp.sqrt(n2)
     return a / n, b / n, c / n, d / n
 
 
 def _matrix_entries(xp, a, b, c, d) -> tuple:
     """The nine entries of R(q) / |q|², row by row."""
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
-    _nonzero(n2, "rotation matrix")
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="rotation matrix")
     s = 2 / n2
     bs, cs, ds = b * s, c * s, d * s
     ab, ac, ad = a * bs, a * cs, a * ds
@@ -1061,8 +1051,7 @@ def _matrix_entries(xp, a, b, c, d) -> tuple:
 
 def _rotated(xp, a, b, c, d, x0, x1, x2) -> tuple:
     """q v q* / |q|² as v + a t + u × t with t = 2 u × v / |q|²: 22 multiplications, 1 division."""
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
-    _nonzero(n2, "rotation")
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="rotation")
     s = 2 / n2
     t0, t1, t2 = s * (c * x2 - d * x1), s * (d * x0 - b * x2), s * (b * x1 - c * x0)
     return (x0 + a * t0 + (c * t2 - d * t1),
@@ -1075,8 +1064,7 @@ def _axis_angle(xp, a, b, c, d, identity=None) -> tuple:
 
     Branch ``identity``: q⃗ = 0, where the axis is not defined and (1, 0, 0) is returned.
     """
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
-    _nonzero(n2, "rotation")
+    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="rotation")
     # the vector part is rescaled on its own (by g), so that a tiny q⃗ next to a keeps its
     # direction: s = g |q⃗|
     g, b, c, d, v2 = _scaled(xp, b, c, d)
@@ -1091,9 +1079,7 @@ def _axis_angle(xp, a, b, c, d, identity=None) -> tuple:
 
 def _from_axis_angle(xp, w1, w2, w3, theta) -> tuple:
     """(cos θ/2, sin θ/2 · w/|w|)."""
-    f, w1, w2, w3, n2 = _scaled(xp, w1, w2, w3)
-    if xp.any(n2 == 0):
-        raise ValueError("axis has zero length; expected a nonzero 3-vector")
+    f, w1, w2, w3, n2 = _scaled(xp, w1, w2, w3, zero="axis")
     cos, sin = xp.cos_sin(theta / 2)
     s = sin / xp.sqrt(n2)
     return cos, s * w1, s * w2, s * w3

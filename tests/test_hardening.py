@@ -244,6 +244,62 @@ def test_large_batches_use_threads_and_give_the_same_bits(monkeypatch):
     )
 
 
+@pytest.mark.parametrize("e", [511.9, 511.2, 500.5, -500.5, -511.4, -520.5, 600.5])
+def test_a_batch_near_the_ends_of_the_normal_floats_is_the_same_batch_near_one(e):
+    # |q|² up to 2^1023.8 and down to 2^-1022.8 is used as it is (no square under- or
+    # overflowed); beyond, rescaled. The same quaternions scaled exactly near norm 1 agree
+    # within a few units of 2^-52 (2/|q|² is subnormal above 2^1022)
+    rng = np.random.default_rng(21)
+    u = rng.normal(size=(200, 4))
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    v = rng.normal(size=(200, 3))
+    m = math.floor(e)
+    q, r = Quaternion.from_array(u * 2.0**e), Quaternion.from_array(u * 2.0**e * 2.0**-m)
+    for got, want in [(q.to_matrix(), r.to_matrix()), (q.rotate(v), r.rotate(v)),
+                      (q.normalized().to_array(), r.normalized().to_array()),
+                      (q.inverse().to_array() * 2.0**m, r.inverse().to_array()),
+                      (q.to_rotvec(), r.to_rotvec()), (q.log().to_array()[:, 1:],
+                                                       r.log().to_array()[:, 1:])]:  # fmt: skip
+        assert np.max(np.abs(got - want) / np.maximum(np.abs(want), 1)) <= 8 * 2.0**-52
+
+
+@pytest.mark.parametrize("where", [0, 2 * 32768 + 5, -1])  # first, a middle and last block
+def test_an_overflow_in_any_block_of_a_threaded_batch_is_seen(monkeypatch, where):
+    monkeypatch.setattr(_backend, "THREADS", 2)  # blocks in flight on two threads, any cores
+    n = 4 * _backend.BLOCK + 11
+    rng = np.random.default_rng(12)
+    q = Quaternion.from_array(rng.normal(size=(n, 4)))
+    v = rng.normal(size=(n, 3))
+    expected = Rotation.from_quat(q.to_array(), scalar_first=True).apply(v)
+    # a huge vector (of length 1.005e308, below the largest float) is rotated right, again
+    # scaled; one whose rotation leaves the floats is refused
+    v[where] = [1e308, 1e307, 0]
+    expected[where] = (
+        Rotation.from_quat(q.to_array()[where], scalar_first=True).apply(v[where] / 16) * 16
+    )
+    assert np.isfinite(expected).all()
+    assert np.allclose(q.rotate(v), expected, rtol=1e-13, atol=1e-13)
+    q45 = Quaternion.from_array(np.tile(Quaternion.from_axis_angle([0, 0, 1], math.pi / 4)
+                                        .to_array(), (n, 1)))  # fmt: skip
+    v[where] = [1.7e308, 1.7e308, 0]  # to (0, 2.4e308, 0)
+    with pytest.raises(ValueError, match="rotated vectors overflow"):
+        q45.rotate(v)
+    # a huge q: its |q|² is rescaled, the rotation is right
+    big = q.to_array()
+    big[where] = [1e200, 0, 0, 1e200]
+    w = rng.normal(size=(n, 3))
+    got = Quaternion.from_array(big).rotate(w)
+    assert np.allclose(got[where], [-w[where][1], w[where][0], w[where][2]], rtol=1e-14)
+    # a product that overflows, anywhere
+    with pytest.raises(ValueError, match="q \\* p overflows"):
+        _ = Quaternion.from_array(big) * Quaternion.from_array(big)
+    # the caller's own raising state is kept: an underflow is not called an overflow
+    tiny = q.to_array()
+    tiny[where] = [1e-200, 0, 0, 0]
+    with np.errstate(under="raise"), pytest.raises(FloatingPointError, match="underflow"):
+        _ = Quaternion.from_array(tiny) * Quaternion.from_array(tiny)
+
+
 def test_one_pool_when_threads_race(monkeypatch):
     monkeypatch.setattr(_backend, "_POOL", [])
     barrier, seen = threading.Barrier(8), []
