@@ -163,6 +163,8 @@ ATOL = 1e-6
 # |q|² (or |w|²) outside [2⁻⁹⁰⁰, 2¹⁰⁰⁰] has lost digits to underflow or is near overflow: the
 # components are then divided by a power of two first, which is exact.
 _TINY, _HUGE = 2.0**-900, 2.0**1000
+_MODERATE = (2.0**-400, 2.0**400)  # max |xᵢ| whose |x|² is in range with room to spare
+_MIN = np.minimum.reduce  # x.min() without its Python wrapper
 
 
 def _threads() -> int:
@@ -225,7 +227,6 @@ class PY:
         return x if cond else y
 
     any = staticmethod(bool)
-    all = staticmethod(bool)
 
     @staticmethod
     def argmax(*values):
@@ -246,10 +247,13 @@ class PY:
         return math.pi - (math.pi - x) % (2.0 * math.pi)
 
     @staticmethod
-    def normal_squares(squares, x):
-        """``squares(*x)`` if it needs no rescaling (in range, or x exactly 0), else None."""
+    def squares_in_range(squares, x, divided: bool):
+        """``squares(*x)`` if in [2⁻⁹⁰⁰, 2¹⁰⁰⁰], or exactly 0 (x = 0) where not ``divided``
+        by, else None (then rescaled: cheap on floats)."""
         n2 = squares(*x)
-        return n2 if _TINY <= n2 <= _HUGE or n2 == 0.0 and not any(x) else None
+        if _TINY <= n2 <= _HUGE or not divided and n2 == 0.0 and not any(x):
+            return n2
+        return None
 
     @staticmethod
     def rescale(*values):
@@ -298,10 +302,6 @@ class NP:
     sqrt, cos, sin, atan2, pi = np.sqrt, np.cos, np.sin, np.arctan2, np.pi
 
     any = staticmethod(np.any)
-
-    @staticmethod
-    def all(x) -> bool:
-        return bool(x.all())  # the method: np.all's dispatch costs as much again
 
     @staticmethod
     def where(cond, x, y):
@@ -363,42 +363,60 @@ class NP:
         return np.where(y > np.pi, y - turn, y)
 
     @staticmethod
-    def normal_squares(squares, x):
-        """``squares(*x)`` if no square and no sum underflowed or overflowed, else None.
+    def squares_in_range(squares, x, divided: bool):
+        """``squares(*x)`` where it needs no rescaling, else None.
 
-        numpy reads the processor's flags after each operation, so this costs no pass over
-        the block (a range check costs two, and a block with a zero vector fails it). Then
-        |x|² is 0 only for x = 0 (whose squares are exact), else a normal float with all its
-        digits: its square root has them too, and 1/|x|² and 2/|x|² are at most 2¹⁰²³, and
-        lose at most 2 ulp as subnormals for |x|² > 2¹⁰²² (|x| > 6.7e153). A harmless
-        underflow (1e-200 next to 1) only costs a rescaling.
+        An overflow is seen by the processor's flag, which numpy reads after every operation
+        (no pass over the block). Where |x|² is ``divided`` by, it must also be at least
+        2⁻⁹⁰⁰ (one reduction, which proves it nonzero too): 1/|x|² and 2/|x|² are then at
+        most 2⁹⁰¹, and lose at most 2 ulp as subnormals for |x|² > 2¹⁰²² (|x| > 6.7e153);
+        a square that underflowed next to it weighs less than 2⁻¹²². Where only its square
+        root is taken (a length, and x may be 0), no square or sum may underflow either: an
+        underflow sets the flag where it rounds, so |x|² is then normal, or exact (an exact
+        0 of x = 0, or an exact subnormal such as (2⁻⁵²⁰)²), and so is its square root.
         """
+        under = "ignore" if divided else "raise"
+        if _extobj_contextvar is None:  # pragma: no cover - numpy 1.26
+            state = kernel_errors(False, "raise", under)
+            state.__enter__()
+        else:
+            state = _extobj_contextvar.set(_kernel_state(False, "raise", under))
         try:
-            if _extobj_contextvar is None:  # pragma: no cover - numpy 1.26
-                with np.errstate(over="raise", under="raise"):
-                    return squares(*x)
-            token = _extobj_contextvar.set(_ignoring(over="raise", under="raise"))
-            try:
-                return squares(*x)
-            finally:
-                _extobj_contextvar.reset(token)
+            n2 = squares(*x)
         except FloatingPointError as error:
             if not (is_overflow(error) or str(error).startswith("underflow")):
                 raise
             return None
+        finally:
+            if _extobj_contextvar is None:  # pragma: no cover
+                state.__exit__()
+            else:
+                _extobj_contextvar.reset(state)
+        if not divided:
+            return n2
+        if n2.size <= 32:  # Python floats: cheaper than a numpy call on a short block
+            lo = n2.tolist()
+            lo = lo if type(lo) is float else min(lo)
+        else:
+            lo = _MIN(n2)
+        return n2 if lo >= _TINY else None
 
     @staticmethod
     def rescale(*values):
-        f = _power_of_two_scale(NP.maxabs(*values))
+        # 1 where the largest |vᵢ| is in [2⁻⁴⁰⁰, 2⁴⁰⁰]: their |v|² is in range (a block is
+        # rescaled for the others), and a subnormal vᵢ next to 1 must not round to 0
+        m = NP.maxabs(*values)
+        f = np.where((m >= _MODERATE[0]) & (m <= _MODERATE[1]), 1.0, _power_of_two_scale(m))
         return (f, *(v * f for v in values))
 
 
 class _Symbolic:
     """Symbolic namespace: sympy, exact. Branches must be named by the caller.
 
-    Exact arithmetic neither overflows nor underflows, so :meth:`normal_squares` never asks
-    for a rescaling, and :meth:`wrap` keeps an angle as it is (the numeric namespaces only
-    add a multiple of 2π, which changes no sine or cosine).
+    Exact arithmetic neither overflows nor underflows, so :meth:`squares_in_range` asks for
+    no rescaling (but of an exact 0, which changes nothing), and :meth:`wrap` keeps an angle
+    as it is (the numeric namespaces only add a multiple of 2π, which changes no sine or
+    cosine).
     """
 
     @staticmethod
@@ -428,10 +446,6 @@ class _Symbolic:
         return sympy().Piecewise((x, cond), (y, True))
 
     @staticmethod
-    def all(x) -> bool:
-        return x != 0  # of |x|²: 0 only where it is 0 (a symbolic norm is taken as nonzero)
-
-    @staticmethod
     def any(x) -> bool:
         if x is True or x is False:
             return x
@@ -458,8 +472,9 @@ class _Symbolic:
         return x
 
     @staticmethod
-    def normal_squares(squares, x):
-        return squares(*x)
+    def squares_in_range(squares, x, divided: bool):
+        n2 = squares(*x)
+        return None if n2 == 0 else n2  # a zero: "rescaled" by 1, then refused or kept
 
     @staticmethod
     def rescale(*values):
@@ -478,40 +493,45 @@ def namespace(*values):
     return SP if is_symbolic(*values) else PY
 
 
-_IGNORING: dict = {}  # (the caller's state, invalid, over, under) -> the state for kernels
+_STATES: dict = {}  # (invalid, over, under) -> the floating-point error state of the kernels
 
 
-def _ignoring(invalid: bool = False, over: str = "ignore", under: str | None = None):
-    """The caller's floating-point error state with overflow ignored (or, with ``over="raise"``,
-    raising FloatingPointError) and, with ``invalid``, invalid operations ignored (``under``
-    sets underflow); made once per state of the caller, as np.errstate makes it per call."""
-    current = _extobj_contextvar.get()
-    key = (current, invalid, over, under)
-    extobj = _IGNORING.get(key)
+def _kernel_state(invalid: bool = False, over: str = "ignore", under: str = "ignore"):
+    """The floating-point error state the kernels run in, whatever the caller's.
+
+    Overflow is ignored (the kernels rescale, the callers refuse) or, with ``over="raise"``,
+    raises FloatingPointError; so does underflow with ``under="raise"``, else it is ignored;
+    division by zero and invalid operations are warned of (invalid ones ignored with
+    ``invalid``). A worker thread starts from numpy's default state, not the caller's: a
+    fixed state keeps a batch shared among threads and one that is not alike.
+    """
+    key = (invalid, over, under)
+    extobj = _STATES.get(key)
     if extobj is None:
-        extobj = _make_extobj(over=over, invalid="ignore" if invalid else None, under=under)
-        if len(_IGNORING) > 64:  # a caller that makes new error states all the time
-            _IGNORING.clear()
-        _IGNORING[key] = extobj
+        extobj = _STATES[key] = _make_extobj(
+            divide="warn", over=over, under=under, invalid="ignore" if invalid else "warn",
+            call=None, bufsize=8192,
+        )  # fmt: skip
     return extobj
 
 
-class ignore_overflow:  # noqa: N801 - used like np.errstate
-    """``np.errstate(over="ignore")`` (and ``invalid="ignore"`` with ``invalid``) at a
-    fraction of its cost: an overflow gives inf without a warning, and the callers rescale or
-    refuse such results."""
+class kernel_errors:  # noqa: N801 - used like np.errstate
+    """The kernels' error state (:func:`_kernel_state`) inside a ``with`` block, at a fraction
+    of the cost of ``np.errstate``."""
 
-    __slots__ = ("invalid", "token")
+    __slots__ = ("state", "token")
 
-    def __init__(self, invalid: bool = False):
-        self.invalid = invalid
+    def __init__(self, invalid: bool = False, over: str = "ignore", under: str = "ignore"):
+        self.state = (invalid, over, under)
 
     def __enter__(self):
         if _extobj_contextvar is None:  # pragma: no cover - numpy 1.26
-            self.token = np.errstate(over="ignore", invalid="ignore" if self.invalid else None)
+            invalid, over, under = self.state
+            self.token = np.errstate(divide="warn", over=over, under=under,
+                                     invalid="ignore" if invalid else "warn")  # fmt: skip
             self.token.__enter__()
         else:
-            self.token = _extobj_contextvar.set(_ignoring(self.invalid))
+            self.token = _extobj_contextvar.set(_kernel_state(*self.state))
 
     def __exit__(self, *exc):
         if _extobj_contextvar is None:  # pragma: no cover
@@ -520,14 +540,14 @@ class ignore_overflow:  # noqa: N801 - used like np.errstate
             _extobj_contextvar.reset(self.token)
 
 
-def run_ignoring_overflow(kernel, inputs, invalid: bool = False, over: str = "ignore"):
-    """``kernel(*inputs)`` with overflow ignored (the fast form of :class:`ignore_overflow`),
-    or with ``over="raise"`` seen for free: numpy reads the processor's overflow flag after
-    every operation, and raises FloatingPointError."""
+def run_kernel(kernel, inputs, invalid: bool = False, over: str = "ignore", under="ignore"):
+    """``kernel(*inputs)`` in the kernels' error state (the fast form of
+    :class:`kernel_errors`). With ``over="raise"`` an overflow is seen for free: numpy reads
+    the processor's flag after every operation, and raises FloatingPointError."""
     if _extobj_contextvar is None:  # pragma: no cover - numpy 1.26
-        with np.errstate(over=over, invalid="ignore" if invalid else None):
+        with kernel_errors(invalid, over, under):
             return kernel(*inputs)
-    token = _extobj_contextvar.set(_ignoring(invalid, over))
+    token = _extobj_contextvar.set(_kernel_state(invalid, over, under))
     try:
         return kernel(*inputs)
     finally:
@@ -559,7 +579,7 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
     else:
         workers = min(THREADS, n // (2 * block))
     if 0 < n <= block:  # an overflowing |q|² is rescaled by the kernel
-        values = run_ignoring_overflow(kernel, inputs, invalid, over)
+        values = run_kernel(kernel, inputs, invalid, over)
         if soa:
             out = np.empty((count, n))
             for j, v in enumerate(values):
@@ -578,7 +598,7 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
     out = np.empty((count, n)) if soa else np.empty((n, count))
 
     def run(first: int, step: int) -> None:
-        run_ignoring_overflow(blocks, (first, step), invalid, over)
+        run_kernel(blocks, (first, step), invalid, over)
 
     sliced = [isinstance(x, np.ndarray) for x in inputs]  # scalars go in whole
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._backend import as_finite, blocked, flat, trailing_shape
+from ._backend import as_finite, blocked, flat, kernel_errors, trailing_shape
 from .expmap import XNP, _exp, _log, _power, _rotvec_quaternion, run
 from .quaternion import Quaternion, _hamilton
 
@@ -148,9 +148,9 @@ def integrate_angular_velocity(
         raise ValueError("dt must be positive: a step lasts a positive time")
     batch = np.broadcast_shapes(q0.shape, w.shape[1:-1])
     try:
-        with np.errstate(over="raise"):
+        with kernel_errors(over="raise"):
             rv = w * step.reshape((-1,) + (1,) * (w.ndim - 1)) if step.ndim else w * float(step)
-    except FloatingPointError:
+    except FloatingPointError:  # only an overflow raises in this state
         raise ValueError(
             "a step omega * dt overflows the floating-point range (about 1.8e308), and so "
             "does the length of its rotation vector; take shorter steps"
@@ -160,9 +160,10 @@ def integrate_angular_velocity(
     if n == 0:
         return Quaternion._new(*(np.asarray(c)[None].copy() for c in first), False)
     steps = run(_rotvec_quaternion, [rv[..., k] for k in range(3)], (n, *batch), 4)
-    P = _cumulative(tuple(x.reshape(n, -1) for x in steps), frame == "space")
-    q = tuple(flat(c, batch)[None] for c in first)
-    prod = _hamilton(XNP, *P, *q) if frame == "space" else _hamilton(XNP, *q, *P)
+    with kernel_errors():  # the kernels' state, not the caller's
+        P = _cumulative(tuple(x.reshape(n, -1) for x in steps), frame == "space")
+        q = tuple(flat(c, batch)[None] for c in first)
+        prod = _hamilton(XNP, *P, *q) if frame == "space" else _hamilton(XNP, *q, *P)
     comps = [np.concatenate([x, y]).reshape((n + 1, *batch)) for x, y in zip(q, prod, strict=True)]
     return Quaternion._new(*comps, False).normalized()
 
@@ -263,7 +264,8 @@ def interpolate(
     if method == "slerp":
         comps = [*K[:, i], *K[:, i + 1], h]
         return Quaternion._new(*run(_geodesic, comps, tt.shape, 4), False)
-    A, B = _control_points(T, K)
+    with kernel_errors():
+        A, B = _control_points(T, K)
     comps = [*K[:, i], *K[:, i + 1], *A[:, i], *B[:, i], h]
     if tt.shape == ():
         return Quaternion._new(*run(_squad, comps, (), 4), False)

@@ -18,7 +18,14 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._backend import BLOCK, _power_of_two_scale, as_finite, blocked, trailing_shape
+from ._backend import (
+    BLOCK,
+    _power_of_two_scale,
+    as_finite,
+    blocked,
+    kernel_errors,
+    trailing_shape,
+)
 from .expmap import XNP, XPY
 from .quaternion import Quaternion, _canonical, _scaled
 
@@ -230,9 +237,10 @@ def mean(q: Quaternion, weights: ArrayLike | None = None) -> Quaternion:
     w = _weights(weights, max(1, math.prod(q.shape)), q.shape, "quaternions")
     comps = [np.reshape(x, -1) for x in q.components()]
     upper = np.zeros(10)  # Σ w q qᵀ/|q|², accumulated block by block
-    for start in range(0, len(w), BLOCK):
-        block = slice(start, start + BLOCK)
-        upper += np.stack(_outer(XNP, *(x[block] for x in comps))) @ w[block]
+    with kernel_errors():  # the kernels' state, not the caller's
+        for start in range(0, len(w), BLOCK):
+            block = slice(start, start + BLOCK)
+            upper += np.stack(_outer(XNP, *(x[block] for x in comps))) @ w[block]
     top, _ = _top_eigenvector(upper[_SYMMETRIC])
     return _unit_quaternion(top)
 

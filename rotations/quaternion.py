@@ -36,7 +36,7 @@ from ._backend import (
     flat_or_scalar,
     is_overflow,
     is_symbolic,
-    run_ignoring_overflow,
+    run_kernel,
     sympy,
     trailing_shape,
 )
@@ -259,7 +259,7 @@ class Quaternion:
         shape = s1 if s1 == s2 else np.broadcast_shapes(s1, s2)
         try:
             if math.prod(shape) <= BLOCK_SMALL:  # one short block: the kernel on the components
-                prod = run_ignoring_overflow(_hamilton, (NP, *comps), over="raise")
+                prod = run_kernel(_hamilton, (NP, *comps), over="raise")
                 return Quaternion._new(*prod, False)
             ins = [flat_or_scalar(c, shape) for c in comps]
             # a light kernel: long blocks, so that two threads overlap more than they wait
@@ -1005,11 +1005,11 @@ def _scaled(xp, *x, zero: str | None = None) -> tuple:
     the floating-point range (never on symbols).
 
     With ``zero`` (what a zero x has not, or for a 3-vector what it is), a zero x is refused,
-    only where the range check fails: passing it proves |x|² > 0. Without, x may be 0, and
-    an exact 0 needs no rescaling (no square underflowed).
+    and |x|² is divided by: it is checked to be at least 2⁻⁹⁰⁰, which proves it nonzero.
+    Without, x may be 0, and an exact 0 needs no rescaling (``xp.squares_in_range``).
     """
-    n2 = xp.normal_squares(_squares, x)
-    if n2 is not None and (zero is None or xp.all(n2)):
+    n2 = xp.squares_in_range(_squares, x, zero is not None)
+    if n2 is not None:
         return (1, *x, n2)
     f, *y = xp.rescale(*x)
     n2 = _squares(*y)

@@ -17,7 +17,7 @@ import pytest
 
 import rotations as rot
 from rotations import Quaternion, _backend
-from rotations._backend import NP, PY, blocked, ignore_overflow
+from rotations._backend import NP, PY, blocked, kernel_errors
 
 SEED = 20261215
 RNG = np.random.default_rng(SEED)  # the module's constants only; each test seeds its own
@@ -178,15 +178,21 @@ def test_a_single_rotation_against_a_batch_as_scalars_and_as_arrays():
     )  # fmt: skip
 
 
-def test_ignore_overflow_restores_the_callers_error_state():
-    before = np.geterr()
-    with np.errstate(invalid="raise", divide="ignore"):
-        with ignore_overflow():
-            assert np.geterr()["over"] == "ignore" and np.geterr()["invalid"] == "raise"
-            big = np.array([1e300]) * 1e300
-        with ignore_overflow(invalid=True):
-            assert np.geterr()["invalid"] == "ignore"
-        assert np.geterr()["over"] == before["over"] and np.geterr()["invalid"] == "raise"
+def test_the_kernels_error_state_is_theirs_and_the_callers_comes_back():
+    before, callback = np.geterr(), np.geterrcall()
+    np.seterrcall(lambda *a: None)
+    try:
+        with np.errstate(all="call"):
+            with kernel_errors():  # whatever the caller's: a worker thread's is numpy's default
+                assert np.geterr() == {"divide": "warn", "over": "ignore", "under": "ignore",
+                                       "invalid": "warn"} and np.geterrcall() is None  # fmt: skip
+                big = np.array([1e300]) * 1e300
+            with kernel_errors(invalid=True, over="raise", under="raise"):
+                assert np.geterr()["invalid"] == "ignore" and np.geterr()["over"] == "raise"
+                assert np.geterr()["under"] == "raise"
+            assert np.geterr() == dict.fromkeys(before, "call")
+    finally:
+        np.seterrcall(callback)
     assert np.geterr() == before and np.isinf(big[0])
 
 

@@ -6,6 +6,7 @@ import subprocess
 import sys
 import textwrap
 import threading
+import warnings
 
 import numpy as np
 import pytest
@@ -263,6 +264,79 @@ def test_a_batch_near_the_ends_of_the_normal_floats_is_the_same_batch_near_one(e
         assert np.max(np.abs(got - want) / np.maximum(np.abs(want), 1)) <= 8 * 2.0**-52
 
 
+T520 = 2.0**-520  # its square 2^-1040 is an exact subnormal: no underflow is flagged
+
+
+@pytest.mark.parametrize("n", [2, 33, 70_000])  # 70,000: three blocks, on two threads
+@pytest.mark.parametrize("x", [[T520, 0, 0, 0], [0, T520, T520, 0], [T520] * 4])
+def test_quaternions_whose_squares_are_exact_subnormals(monkeypatch, n, x):
+    monkeypatch.setattr(_backend, "THREADS", 2)
+    q1 = Quaternion(*x)
+    q = Quaternion.from_array(np.tile(x, (n, 1)))
+    v = np.ones((n, 3))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert np.array_equal(q.to_matrix(), np.broadcast_to(q1.to_matrix(), (n, 3, 3)))
+        assert np.array_equal(q.inverse().to_array(), np.tile(q1.inverse().to_array(), (n, 1)))
+        assert np.array_equal(q.rotate(v), np.tile(q1.rotate(v[0]), (n, 1)))
+        assert np.array_equal(q1.rotate(v), np.tile(q1.rotate(v[0]), (n, 1)))
+        assert same_up_to_sign(rot.mean(q).to_array(), q1.normalized().to_array())
+    y = np.array(x) * 2.0**520  # the same quaternion near norm 1: q⁻¹ = 2^520 y* / |y|²
+    want = np.array([y[0], -y[1], -y[2], -y[3]]) / np.dot(y, y) * 2.0**520
+    assert np.allclose(q1.inverse().to_array(), want, rtol=1e-15)
+
+
+SUBNORMAL_NEXT_TO_ONE = [[1.0, 1.5e-323, 5e-324, 0.0], [1.0, 0.0, 0.0, 5e-324],
+                         [1.0, 1e-200, 0.0, 0.0]]  # fmt: skip
+
+
+@pytest.mark.parametrize("x", SUBNORMAL_NEXT_TO_ONE)
+def test_a_batch_keeps_subnormal_components_next_to_one(x):
+    # a square that underflows there rescales nothing: a batch gives a single one's bits
+    q1, q = Quaternion(*x), Quaternion.from_array(np.array([x] * 40))
+    for f in (lambda q: q.to_matrix(), lambda q: q.inverse().to_array(),
+              lambda q: q.normalized().to_array(), lambda q: q.log().to_array(),
+              lambda q: q.to_rotvec(), lambda q: (q ** 0.5).to_array(),
+              lambda q: q.to_axis_angle()[0]):  # fmt: skip
+        assert np.array_equal(f(q), np.broadcast_to(f(q1), f(q).shape))
+    axis = q.to_axis_angle()[0][0]
+    w = np.array(x[1:]) / np.max(np.abs(x[1:]))  # the direction of the tiny vector part
+    assert np.allclose(axis, w / np.linalg.norm(w), rtol=1e-15)
+    # a neighbour's underflow does not rescale (and round) a quaternion next to it
+    pair = Quaternion.from_array(np.array([[1 + 2**-40, 1e-3, 0, 0], x] * 20))
+    assert np.array_equal(pair.log().to_array()[0], Quaternion(1 + 2**-40, 1e-3, 0, 0)
+                          .log().to_array())  # fmt: skip
+
+
+@pytest.mark.parametrize("mode", ["raise", "call", "warn", "log"])
+@pytest.mark.parametrize("n", [5, 200_000])  # one block, and blocks on two threads
+def test_the_callers_error_state_does_not_reach_the_kernels(monkeypatch, mode, n):
+    monkeypatch.setattr(_backend, "THREADS", 2)
+    rng = np.random.default_rng(13)
+    x = rng.normal(size=(n, 4))
+    x[2] = [1, 1e-200, 0, 0]  # squares and products that underflow, harmlessly
+    q, tiny = Quaternion.from_array(x), Quaternion.from_array(np.tile([1e-200, 0, 0, 0], (n, 1)))
+    v = rng.normal(size=(n, 3))
+    calls = []
+
+    class Log:
+        def write(self, message):
+            calls.append(message)
+
+    calls_before = np.geterrcall()
+    np.seterrcall(Log() if mode == "log" else lambda *a: calls.append(a))
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            with np.errstate(all=mode):
+                q.to_matrix(), q.normalized(), q.inverse(), q.to_rotvec(), q.log(), q.rotate(v)
+                rot.mean(q), tiny * tiny, q**0.5, rot.slerp(q, tiny, 0.3)
+                rot.integrate_angular_velocity(Quaternion(), np.array([[1e-300, 0, 0]]), 1e-20)
+    finally:
+        np.seterrcall(calls_before)
+    assert calls == []
+
+
 @pytest.mark.parametrize("where", [0, 2 * 32768 + 5, -1])  # first, a middle and last block
 def test_an_overflow_in_any_block_of_a_threaded_batch_is_seen(monkeypatch, where):
     monkeypatch.setattr(_backend, "THREADS", 2)  # blocks in flight on two threads, any cores
@@ -293,11 +367,12 @@ def test_an_overflow_in_any_block_of_a_threaded_batch_is_seen(monkeypatch, where
     # a product that overflows, anywhere
     with pytest.raises(ValueError, match="q \\* p overflows"):
         _ = Quaternion.from_array(big) * Quaternion.from_array(big)
-    # the caller's own raising state is kept: an underflow is not called an overflow
+    # the caller's raising state does not reach the kernels: an underflow is no overflow
     tiny = q.to_array()
     tiny[where] = [1e-200, 0, 0, 0]
-    with np.errstate(under="raise"), pytest.raises(FloatingPointError, match="underflow"):
-        _ = Quaternion.from_array(tiny) * Quaternion.from_array(tiny)
+    with np.errstate(under="raise"):
+        p = Quaternion.from_array(tiny) * Quaternion.from_array(tiny)
+    assert p.a[where] == 0.0 and np.isfinite(p.to_array()).all()
 
 
 def test_one_pool_when_threads_race(monkeypatch):

@@ -51,8 +51,8 @@ PROBE = "_mutation_probe_"
 #: "module.function: before -> after" (with "#k" for the k-th such site in the function).
 EQUIVALENT: dict[str, str] = {
     # ln|q| = ½ ln|f q|² − ln f, where f is the power of two that keeps |f q|² in the float
-    # range. On symbols f = 1 (SP.normal_squares never rescales), so ln f = 0 and the sign of this
-    # term is invisible to every proof: equivalent on symbolic input. On numbers it matters, and
+    # range. On symbols f = 1 (SP rescales nothing), so ln f = 0 and the sign of this term
+    # is invisible to every proof: equivalent on symbolic input. On numbers it matters, and
     # tests/test_expmap.py::test_exp_and_log_at_tiny_and_zero_vector_parts (norms 1e-300 and
     # 1e300) catches it.
     "expmap._log: xp.log(n2) / 2 - xp.log(f) -> xp.log(n2) / 2 + xp.log(f)": "f = 1 on symbols",
