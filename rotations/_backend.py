@@ -162,8 +162,8 @@ ATOL = 1e-6
 
 # |q|² (or |w|²) outside [2⁻⁹⁰⁰, 2¹⁰⁰⁰] has lost digits to underflow or is near overflow: the
 # components are then divided by a power of two first, which is exact.
-_TINY, _HUGE = 2.0**-900, 2.0**1000
-_MODERATE = (2.0**-400, 2.0**400)  # max |xᵢ| whose |x|² is in range with room to spare
+_TINY = 2.0**-900  # the least |q|² divided by without rescaling
+_NORMAL = 2.0**-1022  # the least normal float
 _MIN = np.minimum.reduce  # x.min() without its Python wrapper
 
 
@@ -248,15 +248,17 @@ class PY:
 
     @staticmethod
     def squares_in_range(squares, x, divided: bool):
-        """``squares(*x)`` if in [2⁻⁹⁰⁰, 2¹⁰⁰⁰], or exactly 0 (x = 0) where not ``divided``
-        by, else None (then rescaled: cheap on floats)."""
+        """``squares(*x)`` where it needs no rescaling, else None: as :meth:`NP.rescale` keeps
+        an entry of a batch (so that a single quaternion gives the batch's bits)."""
         n2 = squares(*x)
-        if _TINY <= n2 <= _HUGE or not divided and n2 == 0.0 and not any(x):
+        if (_TINY if divided else _NORMAL) <= n2 < math.inf:
+            return n2
+        if not divided and n2 == 0.0 and not any(x):  # x = 0, allowed: nothing to rescale
             return n2
         return None
 
     @staticmethod
-    def rescale(*values):
+    def rescale(values, n2, divided: bool):
         """``(f, f v₁, f v₂, …)`` with f the power of two that brings max |vᵢ| into [1/2, 1)."""
         m = max(map(abs, values))
         f = math.ldexp(1.0, min(1000, -math.frexp(m)[1])) if m else 1.0
@@ -402,11 +404,14 @@ class NP:
         return n2 if lo >= _TINY else None
 
     @staticmethod
-    def rescale(*values):
-        # 1 where the largest |vᵢ| is in [2⁻⁴⁰⁰, 2⁴⁰⁰]: their |v|² is in range (a block is
-        # rescaled for the others), and a subnormal vᵢ next to 1 must not round to 0
-        m = NP.maxabs(*values)
-        f = np.where((m >= _MODERATE[0]) & (m <= _MODERATE[1]), 1.0, _power_of_two_scale(m))
+    def rescale(values, n2, divided: bool):
+        """``(f, f v₁, f v₂, …)``, f a power of two for each entry: 1 where its |v|² (``n2``)
+        passes on its own, as one :meth:`PY.squares_in_range` passes (finite, and at least
+        2⁻⁹⁰⁰ where ``divided`` by, or normal), else the one that brings max |vᵢ| into
+        [1/2, 1). An entry's result does not depend on the others of its block (a square
+        that underflowed next to a normal one, 5e-324 next to 1, is kept as it is)."""
+        keep = (n2 >= (_TINY if divided else _NORMAL)) & (n2 < math.inf)
+        f = np.where(keep, 1.0, _power_of_two_scale(NP.maxabs(*values)))
         return (f, *(v * f for v in values))
 
 
@@ -477,7 +482,7 @@ class _Symbolic:
         return None if n2 == 0 else n2  # a zero: "rescaled" by 1, then refused or kept
 
     @staticmethod
-    def rescale(*values):
+    def rescale(values, n2, divided: bool):
         return (1, *values)
 
     @property

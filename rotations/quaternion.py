@@ -1008,10 +1008,11 @@ def _scaled(xp, *x, zero: str | None = None) -> tuple:
     and |x|² is divided by: it is checked to be at least 2⁻⁹⁰⁰, which proves it nonzero.
     Without, x may be 0, and an exact 0 needs no rescaling (``xp.squares_in_range``).
     """
-    n2 = xp.squares_in_range(_squares, x, zero is not None)
+    divided = zero is not None
+    n2 = xp.squares_in_range(_squares, x, divided)
     if n2 is not None:
         return (1, *x, n2)
-    f, *y = xp.rescale(*x)
+    f, *y = xp.rescale(x, _squares(*x), divided)
     n2 = _squares(*y)
     if zero is not None:
         _nonzero(n2, zero, len(x))

@@ -308,6 +308,22 @@ def test_a_batch_keeps_subnormal_components_next_to_one(x):
                           .log().to_array())  # fmt: skip
 
 
+@pytest.mark.parametrize("x", [[2.0**401, 0, 0, 1.5e-323], [2.0**511, 2.0**481, 0, 2.0**-89],
+                               [2.0**450, 2.0**450, 0, 0], [1.0, 0, 0, 5e-324],
+                               [T520, 3 * T520, 0, 0], [2.0**511.9, 0, 0, 2.0**511.9]])  # fmt: skip
+def test_an_entry_does_not_depend_on_its_neighbours(x):
+    # a neighbour that needs rescaling (its squares overflow or underflow) rescales only
+    # itself: the entry gives the bits it gives alone, and as a single quaternion
+    q1 = Quaternion(*x)
+    for other in ([1e300, 1e300, 0, 0], [1e-170, 0, 0, 0], [0.5, 0.5, 0.5, 0.5]):
+        q = Quaternion.from_array(np.array([x, other] * 20))
+        for f in (lambda q: q.to_matrix(), lambda q: q.inverse().to_array(),
+                  lambda q: q.normalized().to_array(), lambda q: q.log().to_array(),
+                  lambda q: q.to_rotvec(), lambda q: q.to_axis_angle()[0],
+                  lambda q: np.asarray(q.norm())):  # fmt: skip
+            assert np.array_equal(f(q)[0], f(q1)), (x, other)
+
+
 @pytest.mark.parametrize("mode", ["raise", "call", "warn", "log"])
 @pytest.mark.parametrize("n", [5, 200_000])  # one block, and blocks on two threads
 def test_the_callers_error_state_does_not_reach_the_kernels(monkeypatch, mode, n):
