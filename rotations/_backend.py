@@ -566,7 +566,8 @@ def is_overflow(error: FloatingPointError) -> bool:
 
 
 def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=None,
-            block: int | None = None, invalid: bool = False, over: str = "ignore"):  # fmt: skip
+            block: int | None = None, invalid: bool = False, over: str = "ignore",
+            under: str = "ignore"):  # fmt: skip
     """Run ``kernel`` over flat, equally long input arrays (or scalars), block by block.
 
     Returns an array ``(count, *shape)`` (structure of arrays) if ``soa``, else
@@ -575,7 +576,8 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
     its loops, so the blocks of different threads run at the same time. A batch of one
     block runs in the calling thread, with no buffer. An overflow gives inf without a warning
     (the kernels rescale, the callers refuse), and so does inf − inf with ``invalid``; with
-    ``over="raise"`` an overflow raises FloatingPointError instead.
+    ``over="raise"`` an overflow raises FloatingPointError instead (an underflow too, with
+    ``under="raise"``).
     """
     n = math.prod(shape)
     if block is None:
@@ -584,7 +586,7 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
     else:
         workers = min(THREADS, n // (2 * block))
     if 0 < n <= block:  # an overflowing |q|² is rescaled by the kernel
-        values = run_kernel(kernel, inputs, invalid, over)
+        values = run_kernel(kernel, inputs, invalid, over, under)
         if soa:
             out = np.empty((count, n))
             for j, v in enumerate(values):
@@ -603,7 +605,7 @@ def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=
     out = np.empty((count, n)) if soa else np.empty((n, count))
 
     def run(first: int, step: int) -> None:
-        run_kernel(blocks, (first, step), invalid, over)
+        run_kernel(blocks, (first, step), invalid, over, under)
 
     sliced = [isinstance(x, np.ndarray) for x in inputs]  # scalars go in whole
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._backend import as_finite, blocked, flat, kernel_errors, trailing_shape
+from ._backend import _power_of_two_scale, as_finite, blocked, flat, kernel_errors, trailing_shape
 from .expmap import XNP, _exp, _log, _power, _rotvec_quaternion, run
 from .quaternion import Quaternion, _hamilton
 
@@ -281,6 +281,9 @@ def _control_points(T: np.ndarray, K: np.ndarray) -> tuple[np.ndarray, np.ndarra
         spread = dt.max() / dt.min()
     if spread > 1e300:  # the ratios of neighbouring steps would overflow or underflow
         raise ValueError("squad: the steps between keys differ by more than 1e300")
+    # they do not change when every step is scaled alike: by the power of two that brings the
+    # longest to [1/2, 1), so that L / dt cannot overflow for steps below 1e-308
+    dt = dt * _power_of_two_scale(dt.max())
     rel = _hamilton(XNP, K[0, :-1], -K[1, :-1], -K[2, :-1], -K[3, :-1], *K[:, 1:])
     L = np.stack(_log(XNP, *rel)[1:])  # (3, n − 1): the half rotation vectors of the segments
     V = L / dt

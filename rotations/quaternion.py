@@ -36,6 +36,7 @@ from ._backend import (
     flat_or_scalar,
     is_overflow,
     is_symbolic,
+    kernel_errors,
     run_kernel,
     sympy,
     trailing_shape,
@@ -75,6 +76,17 @@ def _finite(q: Quaternion, what: str) -> Quaternion:
         if not ok:
             _overflowed(what)
     return q
+
+
+def _plain(a, b, c, d, r) -> bool:
+    """Whether one rotation computed on Python floats (which flag no underflow) is right as
+    it is: finite, with |q|² in [2⁻⁶⁰, 2⁶⁰], so that t = 2 q⃗ × v / |q|² is of the size of v
+    (an underflow then costs at most 2⁻¹⁰⁷⁵ of a result's entries). A finite sum proves
+    the entries finite (where it overflows, the slow path is taken for nothing)."""
+    return _LO <= a * a + b * b + c * c + d * d <= _HI and math.isfinite(r[0] + r[1] + r[2])
+
+
+_LO, _HI = 2.0**-60, 2.0**60
 
 
 def _scalar(x):
@@ -544,27 +556,31 @@ class Quaternion:
         >>> Quaternion.from_axis_angle([0, 0, 1], np.pi / 2).rotate([1, 0, 0]).round(12)
         array([0., 1., 0.])
         """
-        out, finite = self._rotate(v)
-        if finite:
+        out, plain = self._rotate(v)
+        if plain:
             return out
-        # a product in the kernel overflowed (huge v, or huge q times large v): rotate v
-        # scaled by a power of two to entries below 1 (exact), and scale back if that fits
-        x = np.asarray(v, dtype=float)
-        f = float(_power_of_two_scale(np.max(np.abs(x))))
-        with np.errstate(over="ignore", invalid="ignore"):
-            out = self._rotate(x * f, over="ignore")[0] / f
+        # a product in the kernel under- or overflowed (a huge or tiny q or v): rotate again
+        # with q scaled to |q| in [1/2, 2) and each vector to entries in [1/2, 1), by powers
+        # of two (exact, and the same rotation), and scale back
+        x = as_finite(v, "v")
+        f = _power_of_two_scale(np.max(np.abs(x), axis=-1, keepdims=True))
+        comps = self.components()
+        g = _power_of_two_scale(NP.maxabs(*comps))
+        q = Quaternion._new(*(c * g for c in comps), False)
+        with kernel_errors(invalid=True):
+            out = q._rotate(x * f, over="ignore", under="ignore")[0] / f
         if not np.isfinite(out).all():
             raise ValueError("the rotated vectors overflow the floating-point range")
         return out
 
-    def _rotate(self, v, over: str = "raise") -> tuple:
-        """The rotated vectors and whether they are surely finite (symbols are), or
-        ``(None, False)`` where a batch overflowed (with ``over="raise"``)."""
+    def _rotate(self, v, over: str = "raise", under: str = "raise") -> tuple:
+        """The rotated vectors and whether they are right as they are: no product in the
+        kernel under- or overflowed (symbols: always). Else ``(None, False)`` for a batch."""
         if type(self.a) is float:
             x = finite_floats(v, 3)
             if x is not None:  # one rotation of one vector: Python floats
                 r = _rotated(PY, *self.components(), *x)
-                return np.array(r), all(map(math.isfinite, r))
+                return np.array(r), _plain(*self.components(), r)
         if self.symbolic or is_symbolic(v):
             x = [sympy().sympify(e) for e in v]
             if len(x) != 3:
@@ -574,22 +590,23 @@ class Quaternion:
         x = as_finite(v, "v")
         trailing_shape(x, (3,), "v")
         if self.shape == () and x.ndim == 1:
-            r = _rotated(PY, *self.components(), *x.tolist())
-            return np.array(r), all(map(math.isfinite, r))
+            r = _rotated(PY, *self.components(), *(x := x.tolist()))
+            return np.array(r), _plain(*self.components(), r)
         shape, batch = self.shape, x.shape[:-1]
         if shape != batch:
             shape = np.broadcast_shapes(shape, batch)
         ins = [flat_or_scalar(c, shape) for c in self.components()] + [
             flat_or_scalar(x[..., k], shape) for k in range(3)
         ]
-        # an overflow anywhere in the kernel raises at once (numpy reads the processor's
-        # flag); else every result is finite. A huge q, whose |q|² is rescaled, raises too
+        # an under- or overflow anywhere in the kernel raises at once (numpy reads the
+        # processor's flags); a huge q, whose |q|² is rescaled, raises too
         try:
-            return blocked(partial(_rotated, NP), ins, 3, False, shape, over=over), True
+            out = blocked(partial(_rotated, NP), ins, 3, False, shape, over=over, under=under)
         except FloatingPointError as error:
-            if not is_overflow(error):
+            if not (is_overflow(error) or str(error).startswith("underflow")):
                 raise
             return None, False
+        return out, True
 
     def to_axis_angle(self):
         r"""Axis and angle of the rotation, read off the components as in the notes.

@@ -324,6 +324,41 @@ def test_an_entry_does_not_depend_on_its_neighbours(x):
             assert np.array_equal(f(q)[0], f(q1)), (x, other)
 
 
+@pytest.mark.parametrize("k", [-450, -100, 0, 100, 450])  # |q| = 2^k
+@pytest.mark.parametrize("j", [-1000, -900, -300, 0, 300, 1000])  # |v| about 2^j
+def test_rotate_at_any_magnitude_of_q_and_v(k, j):
+    # t = 2 q⃗ × v / |q|² is about |v| / |q|: it underflowed for |q| = 1e140, |v| = 1e-200
+    rng = np.random.default_rng(17)
+    u = rng.normal(size=(40, 4))
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    v = rng.normal(size=(40, 3))
+    v[5] = [0, 1, 0]
+    want = Rotation.from_quat(u, scalar_first=True).apply(v) * 2.0**j  # |q| = 1
+    V = v * 2.0**j
+    V[7] = [1e300, 0, 0]  # a huge vector among them
+    want[7] = Rotation.from_quat(u[7], scalar_first=True).apply(V[7])
+    q = Quaternion.from_array(u * 2.0**k)
+    scale = np.abs(want).max(axis=1)
+    err = np.abs(q.rotate(V) - want).max(axis=1) / scale
+    assert err.max() <= 1e-15, (k, j, err.max())
+    for i in (0, 5, 7):  # one at a time, on Python floats
+        one = Quaternion(*(u[i] * 2.0**k)).rotate(V[i])
+        assert np.abs(one - want[i]).max() <= 1e-15 * scale[i], (k, j, i)
+
+
+@pytest.mark.parametrize("unit", [2.0**-1074, 2.0**-1030, 2.0**-1000, 2.0**1000])
+def test_squad_at_any_time_scale(unit):
+    # its control points do not change when every step is scaled alike: L / dt overflowed
+    # for steps below 1e-308 (silent NaN). Times are exact multiples of the unit
+    keys = Quaternion.from_axis_angle([[0, 0, 1], [0, 1, 0], [1, 0, 0]], [0.3, 1.0, 2.0])
+    T, t = np.array([0.0, 1.0, 3.0]), np.array([1.0, 2.0])
+    want = rot.interpolate(T, keys, t, "squad").to_array()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        got = rot.interpolate(T * unit, keys, t * unit, "squad").to_array()
+    assert np.allclose(got, want, rtol=0, atol=1e-15)
+
+
 @pytest.mark.parametrize("mode", ["raise", "call", "warn", "log"])
 @pytest.mark.parametrize("n", [5, 200_000])  # one block, and blocks on two threads
 def test_the_callers_error_state_does_not_reach_the_kernels(monkeypatch, mode, n):
