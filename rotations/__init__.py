@@ -17,9 +17,12 @@ Numeric functions take single values or batches (arrays whose last axes hold the
 quaternion or matrix). Large batches are computed block by block, on up to four threads;
 set the environment variable ``ROTATIONS_THREADS=1`` to use one. Components of any finite
 magnitude are taken: where their squares would leave the floats, they are rescaled by a
-power of two first; a result beyond the floats is refused with a ValueError. The computations run in
-a floating-point error state of their own: the caller's ``np.errstate`` does not reach
-inside, where an underflow is harmless and an overflow is rescaled or refused.
+power of two first; a result beyond the floats is refused with a ValueError. The formulas
+run in a floating-point error state of their own, the same on every thread: the caller's
+``np.errstate`` does not reach them (an underflow there is harmless, an overflow is
+rescaled or refused). A few steps outside them follow the caller's state: the eigenvalue
+problems of ``mean`` and ``align_vectors``, the sums of ``align_vectors``, and the
+determinant and SVD of ``nearest_rotation``.
 
 >>> import rotations as rot
 >>> I, J, K = rot.Quaternion(0, 1, 0, 0), rot.Quaternion(0, 0, 1, 0), rot.Quaternion(0, 0, 0, 1)

@@ -322,8 +322,9 @@ class NP:
         One vectorised tangent instead of numpy's scalar sine and cosine loops. The sine is
         within 3 ulp of sin x, the cosine within 2⁻⁵¹ ≈ 4.4e-16 of cos x (absolutely: near a zero of
         the cosine its relative error grows, as that of any cosine of a rounded angle would);
-        both are exact for |x| < 1e-8. |t| stays below about 1e19 for every float, so t²
-        does not overflow.
+        both are exact for 2⁻¹⁰²¹ ≤ |x| < 1e-8 and for 0; below, x/2 rounds an odd multiple
+        of 2⁻¹⁰⁷⁴, and the sine loses that bit (5e-324 gives 0). |t| stays below about 1e19
+        for every float, so t² does not overflow.
         """
         t = np.tan(x * 0.5)
         t2 = t * t

@@ -176,7 +176,7 @@ def _keys(times, keys) -> tuple[np.ndarray, np.ndarray]:
         raise ValueError(f"times must be one-dimensional, got shape {T.shape}")
     if len(T) < 2:
         raise ValueError(f"a path needs at least two keys, got {len(T)}")
-    with np.errstate(over="ignore"):
+    with kernel_errors():
         steps, span = np.diff(T), T[-1] - T[0]
     if not np.all(steps > 0):
         raise ValueError("times must be strictly increasing")
@@ -277,7 +277,7 @@ def interpolate(
 def _control_points(T: np.ndarray, K: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Squad's control points: a_i leaving key i, b_{i+1} arriving at key i + 1; (4, n − 1)."""
     dt = np.diff(T)
-    with np.errstate(over="ignore"):
+    with kernel_errors():
         spread = dt.max() / dt.min()
     if spread > 1e300:  # the ratios of neighbouring steps would overflow or underflow
         raise ValueError("squad: the steps between keys differ by more than 1e300")

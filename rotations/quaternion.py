@@ -224,7 +224,7 @@ class Quaternion:
     def __add__(self, other: Quaternion) -> Quaternion:
         if not isinstance(other, Quaternion):
             return NotImplemented
-        with np.errstate(over="ignore"):
+        with kernel_errors():
             total = Quaternion._new(
                 self.a + other.a, self.b + other.b, self.c + other.c, self.d + other.d,
                 self.symbolic or other.symbolic,
@@ -234,7 +234,7 @@ class Quaternion:
     def __sub__(self, other: Quaternion) -> Quaternion:
         if not isinstance(other, Quaternion):
             return NotImplemented
-        with np.errstate(over="ignore"):
+        with kernel_errors():
             difference = Quaternion._new(
                 self.a - other.a, self.b - other.b, self.c - other.c, self.d - other.d,
                 self.symbolic or other.symbolic,
@@ -293,7 +293,7 @@ class Quaternion:
             s = as_finite(s, "scalar")
             if s.ndim == 0:
                 s = float(s)
-        with np.errstate(over="ignore", invalid="ignore"):
+        with kernel_errors(invalid=True):
             scaled = self._like(s * self.a, s * self.b, s * self.c, s * self.d)
         return _finite(scaled, "s * q")
 
@@ -312,7 +312,7 @@ class Quaternion:
         if isinstance(s, np.ndarray) and s.ndim == 0:
             s = float(s)
         try:  # each component by s (1 / s alone may overflow while q / s does not)
-            with np.errstate(over="ignore"):
+            with kernel_errors():
                 quotient = self._like(self.a / s, self.b / s, self.c / s, self.d / s)
         except OverflowError:  # Python floats raise where numpy gives inf
             _overflowed("q / s")
@@ -349,7 +349,8 @@ class Quaternion:
         """
         if not isinstance(p, Quaternion):
             raise TypeError(f"dot() takes a Quaternion, got {type(p).__name__}")
-        out = self.a * p.a + self.b * p.b + self.c * p.c + self.d * p.d
+        with kernel_errors():  # an overflow is refused below
+            out = self.a * p.a + self.b * p.b + self.c * p.c + self.d * p.d
         if not (self.symbolic or p.symbolic) and not np.isfinite(out).all():
             raise ValueError("q · p overflows the floating-point range; normalise the quaternions")
         return _scalar(out)
@@ -479,7 +480,7 @@ class Quaternion:
         True
         """
         a, b, c, d = self.components()
-        with np.errstate(over="ignore", invalid="ignore"):  # an overflow is refused below
+        with kernel_errors(invalid=True):  # an overflow is refused below
             aa, bb, cc, dd = a * a, b * b, c * c, d * d
             ab, ac, ad, bc, bd, cd = a * b, a * c, a * d, b * c, b * d, c * d
         M = assemble(

@@ -382,6 +382,7 @@ def test_the_callers_error_state_does_not_reach_the_kernels(monkeypatch, mode, n
             with np.errstate(all=mode):
                 q.to_matrix(), q.normalized(), q.inverse(), q.to_rotvec(), q.log(), q.rotate(v)
                 rot.mean(q), tiny * tiny, q**0.5, rot.slerp(q, tiny, 0.3)
+                q * 1e-200, q / 1e200, q.dot(q), q.norm_squared(), q + tiny, q - tiny
                 rot.integrate_angular_velocity(Quaternion(), np.array([[1e-300, 0, 0]]), 1e-20)
     finally:
         np.seterrcall(calls_before)
