@@ -258,7 +258,7 @@ class PY:
         return None
 
     @staticmethod
-    def rescale(values, n2, divided: bool):
+    def rescale(squares, values, divided: bool):
         """``(f, f v₁, f v₂, …)`` with f the power of two that brings max |vᵢ| into [1/2, 1)."""
         m = max(map(abs, values))
         f = math.ldexp(1.0, min(1000, -math.frexp(m)[1])) if m else 1.0
@@ -379,10 +379,11 @@ class NP:
         0 of x = 0, or an exact subnormal such as (2⁻⁵²⁰)²), and so is its square root.
         """
         under = "ignore" if divided else "raise"
+        state = None  # a kernel run with overflow raising (to_matrix, rotate) needs no switch
         if _extobj_contextvar is None:  # pragma: no cover - numpy 1.26
             state = kernel_errors(False, "raise", under)
             state.__enter__()
-        else:
+        elif _extobj_contextvar.get() not in (_OVER_RAISES if divided else _BOTH_RAISE):
             state = _extobj_contextvar.set(_kernel_state(False, "raise", under))
         try:
             n2 = squares(*x)
@@ -393,7 +394,7 @@ class NP:
         finally:
             if _extobj_contextvar is None:  # pragma: no cover
                 state.__exit__()
-            else:
+            elif state is not None:
                 _extobj_contextvar.reset(state)
         if not divided:
             return n2
@@ -405,12 +406,15 @@ class NP:
         return n2 if lo >= _TINY else None
 
     @staticmethod
-    def rescale(values, n2, divided: bool):
-        """``(f, f v₁, f v₂, …)``, f a power of two for each entry: 1 where its |v|² (``n2``)
-        passes on its own, as one :meth:`PY.squares_in_range` passes (finite, and at least
-        2⁻⁹⁰⁰ where ``divided`` by, or normal), else the one that brings max |vᵢ| into
-        [1/2, 1). An entry's result does not depend on the others of its block (a square
-        that underflowed next to a normal one, 5e-324 next to 1, is kept as it is)."""
+    def rescale(squares, values, divided: bool):
+        """``(f, f v₁, f v₂, …)``, f a power of two for each entry: 1 where its |v|²
+        (``squares(*values)``, overflowing to inf) passes on its own, as one
+        :meth:`PY.squares_in_range` passes (finite, and at least 2⁻⁹⁰⁰ where ``divided``
+        by, or normal), else the one that brings max |vᵢ| into [1/2, 1). An entry's result
+        does not depend on the others of its block (a square that underflowed next to a
+        normal one, 5e-324 next to 1, is kept as it is)."""
+        with kernel_errors():
+            n2 = squares(*values)
         keep = (n2 >= (_TINY if divided else _NORMAL)) & (n2 < math.inf)
         f = np.where(keep, 1.0, _power_of_two_scale(NP.maxabs(*values)))
         return (f, *(v * f for v in values))
@@ -483,7 +487,7 @@ class _Symbolic:
         return None if n2 == 0 else n2  # a zero: "rescaled" by 1, then refused or kept
 
     @staticmethod
-    def rescale(values, n2, divided: bool):
+    def rescale(squares, values, divided: bool):
         return (1, *values)
 
     @property
@@ -500,6 +504,8 @@ def namespace(*values):
 
 
 _STATES: dict = {}  # (invalid, over, under) -> the floating-point error state of the kernels
+_OVER_RAISES: set = set()  # those of them in which an overflow raises
+_BOTH_RAISE: set = set()  # and an underflow too
 
 
 def _kernel_state(invalid: bool = False, over: str = "ignore", under: str = "ignore"):
@@ -518,6 +524,10 @@ def _kernel_state(invalid: bool = False, over: str = "ignore", under: str = "ign
             divide="warn", over=over, under=under, invalid="ignore" if invalid else "warn",
             call=None, bufsize=8192,
         )  # fmt: skip
+        if over == "raise":
+            _OVER_RAISES.add(extobj)
+            if under == "raise":
+                _BOTH_RAISE.add(extobj)
     return extobj
 
 
@@ -650,8 +660,10 @@ def flat_or_scalar(x, shape):
     return flat(x, shape)
 
 
-def evaluate(kernel, comps, shape, count, *, soa=True, trailing=None, symbolic=False):
-    """Run ``kernel`` on sympy (``symbolic``), on floats (shape ``()``) or blockwise on arrays.
+def evaluate(kernel, comps, shape, count, *, soa=True, trailing=None, symbolic=False,
+             over="ignore"):  # fmt: skip
+    """Run ``kernel`` on sympy (``symbolic``), on floats (shape ``()``) or blockwise on arrays
+    (``over="raise"`` for a kernel that cannot overflow once |q|² is in range).
 
     Returns the kernel's tuple of entries for symbols and floats, and for arrays what
     :func:`blocked` returns.
@@ -661,4 +673,4 @@ def evaluate(kernel, comps, shape, count, *, soa=True, trailing=None, symbolic=F
     if shape == ():
         return kernel(PY, *(float(c) for c in comps))
     ins = [flat_or_scalar(c, shape) for c in comps]
-    return blocked(lambda *x: kernel(NP, *x), ins, count, soa, shape, trailing)
+    return blocked(lambda *x: kernel(NP, *x), ins, count, soa, shape, trailing, over=over)

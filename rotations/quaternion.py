@@ -390,7 +390,13 @@ class Quaternion:
         >>> Quaternion(0, 2, 0, 0).inverse()
         Quaternion(0.0, -0.5, 0.0, 0.0)
         """
-        return _finite(self._like(*self._evaluate(_inverse, 4)), "the inverse of q")
+        try:  # a batch: an overflow raises at once (numpy reads the processor's flag)
+            inverse = self._like(*self._evaluate(_inverse, 4, over="raise"))
+        except FloatingPointError as error:
+            if not is_overflow(error):
+                raise
+            _overflowed("the inverse of q")
+        return _finite(inverse, "the inverse of q")
 
     def normalized(self) -> Quaternion:
         r"""The unit quaternion :math:`q / |q|`, for any nonzero :math:`q`.
@@ -398,13 +404,15 @@ class Quaternion:
         >>> Quaternion(0, 3, 0, 4).normalized()
         Quaternion(0.0, 0.6, 0.0, 0.8)
         """
-        return self._like(*self._evaluate(_normalized, 4))
+        # q / |q| cannot overflow once |q|² is in range: the check of _scaled needs no switch
+        return self._like(*self._evaluate(_normalized, 4, over="raise"))
 
-    def _evaluate(self, kernel, count: int) -> tuple:
+    def _evaluate(self, kernel, count: int, over: str = "ignore") -> tuple:
         """``kernel`` on the components: floats, symbols, or a batch (one array per entry)."""
         if type(self.a) is float:  # a single quaternion: Python floats
             return kernel(PY, *self.components())
-        out = evaluate(kernel, self.components(), self.shape, count, symbolic=self.symbolic)
+        out = evaluate(kernel, self.components(), self.shape, count, symbolic=self.symbolic,
+                       over=over)  # fmt: skip
         return tuple(out) if self.symbolic or self.shape == () else tuple(out[:count])
 
     # --- the matrices of the notes -----------------------------------------------------
@@ -534,7 +542,8 @@ class Quaternion:
             return np.array(_matrix_entries(PY, *self.components())).reshape(3, 3)
         shape = self.shape
         comps = [flat(x, shape) for x in self.components()]
-        return blocked(partial(_matrix_entries, NP), comps, 9, False, shape, (3, 3))
+        # entries of at most 3 in size cannot overflow once |q|² is in range (see normalized)
+        return blocked(partial(_matrix_entries, NP), comps, 9, False, shape, (3, 3), over="raise")
 
     def rotate(self, v: ArrayLike):
         r"""Rotate vectors by the rotation :math:`q` stands for: :math:`v \mapsto q v q^* / |q|^2`.
@@ -1030,7 +1039,7 @@ def _scaled(xp, *x, zero: str | None = None) -> tuple:
     n2 = xp.squares_in_range(_squares, x, divided)
     if n2 is not None:
         return (1, *x, n2)
-    f, *y = xp.rescale(x, _squares(*x), divided)
+    f, *y = xp.rescale(_squares, x, divided)
     n2 = _squares(*y)
     if zero is not None:
         _nonzero(n2, zero, len(x))

@@ -99,6 +99,13 @@ def test_overflowing_results_are_refused():
         big * 1e300
     with pytest.raises(ValueError, match="overflows"):
         Quaternion(5e-324, 0, 0, 0).inverse()
+    with warnings.catch_warnings():  # a batch: refused by name, with no warning first
+        warnings.simplefilter("error")
+        for n in (2, 70_000):
+            x = np.tile([1.0, 0, 0, 0], (n, 1))
+            x[n // 2] = [5e-324, 0, 0, 0]
+            with pytest.raises(ValueError, match="inverse of q overflows"):
+                Quaternion.from_array(x).inverse()
     with pytest.raises(ValueError, match="overflows"):
         big.dot(big)
 
