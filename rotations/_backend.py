@@ -388,7 +388,7 @@ class NP:
         try:
             n2 = squares(*x)
         except FloatingPointError as error:
-            if not (is_overflow(error) or str(error).startswith("underflow")):
+            if not is_overflow(error, underflow=True):
                 raise
             return None
         finally:
@@ -570,10 +570,11 @@ def run_kernel(kernel, inputs, invalid: bool = False, over: str = "ignore", unde
         _extobj_contextvar.reset(token)
 
 
-def is_overflow(error: FloatingPointError) -> bool:
-    """Whether numpy raised ``error`` for an overflow (``over="raise"``), not for another
-    error the caller's own state raises on (an underflow with ``under="raise"``)."""
-    return str(error).startswith("overflow")
+def is_overflow(error: FloatingPointError, underflow: bool = False) -> bool:
+    """Whether numpy raised ``error`` for an overflow (``over="raise"``), or with
+    ``underflow`` for an underflow too, and not for another error a state raises on."""
+    message = str(error)
+    return message.startswith("overflow") or underflow and message.startswith("underflow")
 
 
 def blocked(kernel, inputs: list, count: int, soa: bool, shape: tuple, trailing=None,

@@ -600,7 +600,7 @@ class Quaternion:
         x = as_finite(v, "v")
         trailing_shape(x, (3,), "v")
         if self.shape == () and x.ndim == 1:
-            r = _rotated(PY, *self.components(), *(x := x.tolist()))
+            r = _rotated(PY, *self.components(), *x.tolist())
             return np.array(r), _plain(*self.components(), r)
         shape, batch = self.shape, x.shape[:-1]
         if shape != batch:
@@ -613,7 +613,7 @@ class Quaternion:
         try:
             out = blocked(partial(_rotated, NP), ins, 3, False, shape, over=over, under=under)
         except FloatingPointError as error:
-            if not (is_overflow(error) or str(error).startswith("underflow")):
+            if not is_overflow(error, underflow=True):
                 raise
             return None, False
         return out, True
