@@ -378,24 +378,17 @@ class NP:
         underflow sets the flag where it rounds, so |x|² is then normal, or exact (an exact
         0 of x = 0, or an exact subnormal such as (2⁻⁵²⁰)²), and so is its square root.
         """
-        under = "ignore" if divided else "raise"
-        state = None  # a kernel run with overflow raising (to_matrix, rotate) needs no switch
-        if _extobj_contextvar is None:  # pragma: no cover - numpy 1.26
-            state = kernel_errors(False, "raise", under)
-            state.__enter__()
-        elif _extobj_contextvar.get() not in (_OVER_RAISES if divided else _BOTH_RAISE):
-            state = _extobj_contextvar.set(_kernel_state(False, "raise", under))
+        # a kernel run with overflow raising (to_matrix, rotate) needs no switch of state
+        now = _extobj_contextvar.get() if _extobj_contextvar is not None else None
         try:
-            n2 = squares(*x)
+            if now in (_OVER_RAISES if divided else _BOTH_RAISE):
+                n2 = squares(*x)
+            else:
+                n2 = run_kernel(squares, x, False, "raise", "ignore" if divided else "raise")
         except FloatingPointError as error:
             if not is_overflow(error, underflow=True):
                 raise
             return None
-        finally:
-            if _extobj_contextvar is None:  # pragma: no cover
-                state.__exit__()
-            elif state is not None:
-                _extobj_contextvar.reset(state)
         if not divided:
             return n2
         if n2.size <= 32:  # Python floats: cheaper than a numpy call on a short block

@@ -83,7 +83,7 @@ def _plain(a, b, c, d, r) -> bool:
     it is: finite, with |q|² in [2⁻⁶⁰, 2⁶⁰], so that t = 2 q⃗ × v / |q|² is of the size of v
     (an underflow then costs at most 2⁻¹⁰⁷⁵ of a result's entries). A finite sum proves
     the entries finite (where it overflows, the slow path is taken for nothing)."""
-    return _LO <= a * a + b * b + c * c + d * d <= _HI and math.isfinite(r[0] + r[1] + r[2])
+    return _LO <= _squares(a, b, c, d) <= _HI and math.isfinite(r[0] + r[1] + r[2])
 
 
 _LO, _HI = 2.0**-60, 2.0**60
