@@ -99,9 +99,12 @@ def _unit_quaternion(x: np.ndarray) -> Quaternion:
     return Quaternion(a + 0.0, b + 0.0, c + 0.0, d + 0.0)
 
 
-def _weights(weights, n: int, shape: tuple, what: str) -> np.ndarray:
+def _weights(weights, shape: tuple, what: str) -> tuple:
+    """``(w, f)``: the weights flattened (a view) and the power of two f that scales them
+    (the results do not depend on it; f w is exact), or ``(None, 1.0)`` for equal weights.
+    Callers multiply by f block by block, so that no scaled copy of w is kept."""
     if weights is None:
-        return np.ones(n)
+        return None, 1.0
     w = as_finite(weights, "weights")
     if w.shape != shape:
         raise ValueError(f"weights must have the shape {shape} of the {what}, got {w.shape}")
@@ -109,13 +112,13 @@ def _weights(weights, n: int, shape: tuple, what: str) -> np.ndarray:
         raise ValueError("weights must be nonnegative")
     if not np.any(w > 0):
         raise ValueError("weights are all zero: nothing to average")
-    return w.reshape(-1) * _unit_scale(w)  # exact; the results do not depend on the scale
+    return w.reshape(-1), _unit_scale(w)
 
 
 def _unit_scale(x: np.ndarray) -> float:
     """The power of two that brings the largest |x| into [1/2, 1) (exact): sums of products
     of the scaled values neither overflow nor underflow."""
-    return float(_power_of_two_scale(np.max(np.abs(x))))
+    return float(_power_of_two_scale(max(x.max(), -x.min())))  # no temporary |x|
 
 
 # --- public functions ------------------------------------------------------------------------
@@ -234,13 +237,14 @@ def mean(q: Quaternion, weights: ArrayLike | None = None) -> Quaternion:
         raise ValueError("mean needs numeric quaternions: its result is an eigenvector")
     if q.shape != () and math.prod(q.shape) == 0:
         raise ValueError("the mean of no rotations is not defined: the batch is empty")
-    w = _weights(weights, max(1, math.prod(q.shape)), q.shape, "quaternions")
+    w, fw = _weights(weights, q.shape, "quaternions")
     comps = [np.reshape(x, -1) for x in q.components()]
     upper = np.zeros(10)  # Σ w q qᵀ/|q|², accumulated block by block
     with kernel_errors():  # the kernels' state, not the caller's
-        for start in range(0, len(w), BLOCK):
+        for start in range(0, len(comps[0]), BLOCK):
             block = slice(start, start + BLOCK)
-            upper += np.stack(_outer(XNP, *(x[block] for x in comps))) @ w[block]
+            outer = np.stack(_outer(XNP, *(x[block] for x in comps)))
+            upper += outer.sum(axis=1) if w is None else outer @ (w[block] * fw)
     top, _ = _top_eigenvector(upper[_SYMMETRIC])
     return _unit_quaternion(top)
 
@@ -305,20 +309,31 @@ def align_vectors(a: ArrayLike, b: ArrayLike, weights: ArrayLike | None = None):
     A, B = A.reshape(-1, 3), B.reshape(-1, 3)
     if len(A) == 0:
         raise ValueError("align_vectors needs at least one pair of vectors, got none")
-    scale = None if weights is None else as_finite(weights, "weights")
-    w = _weights(weights, len(A), (len(A),), "vectors")  # scaled by a power of two
+    w, fw = _weights(weights, (len(A),), "vectors")
+    blocks = [slice(start, start + BLOCK) for start in range(0, len(A), BLOCK)]
     # Σ w a bᵀ of a and b each scaled by a power of two (exact): its top eigenvector, the
     # answer, does not depend on the scale, and tiny or huge vectors neither underflow nor
-    # overflow in the products
-    As, Bs = A * _unit_scale(A), B * _unit_scale(B)
-    Bw = (As * w[:, None]).T @ Bs
+    # overflow in the products; block by block, so that no temporary is as long as a or b
+    fa, fb = _unit_scale(A), _unit_scale(B)
+    Bw = np.zeros((3, 3))
+    for s in blocks:
+        As = A[s] * fa
+        Bw += (As if w is None else As * (w[s, None] * fw)).T @ (B[s] * fb)
     K = np.array(_davenport(XPY, *Bw.ravel().tolist())).reshape(4, 4)
     top, _ = _top_eigenvector(K)
     q = _unit_quaternion(top)
-    # the root of Σ w |a − R b|², on the residuals scaled by a power of two, then scaled back
-    residual = A - q.rotate(B)
-    f = _unit_scale(residual)
-    r2 = np.einsum("ij,ij->i", residual * f, residual * f)
-    wmax = 1.0 if scale is None else float(np.max(scale))
-    back = math.sqrt(wmax) / math.sqrt(float(np.max(w))) / f  # the scales undone
-    return q, float(np.sqrt(np.sum(w * r2))) * back
+    # the root of Σ w |a − R b|²: each block's sum on its residuals scaled by a power of two
+    # f, the sums then brought to the scale F of the largest residuals (F / f ≤ 1: no
+    # overflow) and the scales undone
+    sums, scales = [], []
+    for s in blocks:
+        residual = A[s] - q.rotate(B[s])
+        f = _unit_scale(residual)
+        r2 = np.einsum("ij,ij->i", residual * f, residual * f)
+        sums.append(float(r2.sum() if w is None else (w[s] * fw) @ r2))
+        scales.append(f)
+    F = min(scales)
+    total = sum(t * (F / f) ** 2 for t, f in zip(sums, scales, strict=True))
+    back = 1.0 if w is None else 1 / math.sqrt(fw)  # Σ f_w w |a − R b|² / f_w
+    back /= F
+    return q, math.sqrt(total) * back

@@ -12,6 +12,7 @@ from scipy.spatial.transform import Rotation
 
 import rotations as rot
 from rotations import Quaternion
+from rotations._backend import BLOCK
 from rotations.many import _davenport
 
 # --- random --------------------------------------------------------------------------------
@@ -224,6 +225,42 @@ def test_align_vectors_matches_scipy(rng):
             assert same_up_to_sign(q.to_array(), ref_q, atol=1e-12)
             assert math.isclose(rssd, ref_rssd, rel_tol=1e-9)
             assert q.a >= 0
+
+
+def test_align_vectors_over_several_blocks(rng):
+    """Batches longer than a block are summed block by block: the same answer as scipy,
+    and each block's residuals at their own scale (1e-3, 1, 1e3) all count in the root."""
+    n = 2 * BLOCK + 7
+    truth = Rotation.from_quat(random_unit_quaternions(rng, 1), scalar_first=True)[0]
+    b = rng.normal(size=(n, 3))
+    a = truth.apply(b) + 0.05 * rng.normal(size=(n, 3))
+    w = rng.uniform(0.1, 2, n)
+    for weights in (None, w):
+        q, rssd = rot.align_vectors(a, b, weights)
+        ref_q, ref_rssd = scipy_align(a, b, weights)
+        assert same_up_to_sign(q.to_array(), ref_q, atol=1e-12)
+        assert math.isclose(rssd, ref_rssd, rel_tol=1e-9)
+    scale = np.repeat([1e-3, 1.0, 1e3], [BLOCK, BLOCK, 7])[:, None]
+    a, b = a * scale, b * scale
+    for weights in (None, w):
+        q, rssd = rot.align_vectors(a, b, weights)
+        r = a - q.rotate(b)
+        ww = np.ones(n) if weights is None else weights
+        exact = math.sqrt(math.fsum((ww[:, None] * r * r).ravel()))
+        assert math.isclose(rssd, exact, rel_tol=1e-12)
+        assert math.isclose(rssd, scipy_align(a, b, weights)[1], rel_tol=1e-9)
+
+
+def test_equal_weights_are_no_weights(rng):
+    near = [1, 0, 0, 0] + 0.2 * random_unit_quaternions(rng, BLOCK + 3)  # a clear mean
+    q = Quaternion.from_array(near).normalized()
+    assert same_up_to_sign(rot.mean(q).to_array(), rot.mean(q, np.ones(BLOCK + 3)).to_array(),
+                           atol=1e-15)  # fmt: skip
+    b = rng.normal(size=(BLOCK + 3, 3))
+    a = q[0].rotate(b) + 0.1 * rng.normal(size=b.shape)
+    (q1, r1), (q2, r2) = rot.align_vectors(a, b), rot.align_vectors(a, b, np.full(len(b), 3.0))
+    assert same_up_to_sign(q1.to_array(), q2.to_array(), atol=1e-15)
+    assert math.isclose(r1 * math.sqrt(3), r2, rel_tol=1e-13)
 
 
 def test_align_vectors_recovers_an_exact_rotation(rng):
