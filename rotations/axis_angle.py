@@ -75,7 +75,7 @@ def axis_angle_to_matrix(axis: ArrayLike, angle: ArrayLike):
 
 def _rodrigues(xp, w1, w2, w3, theta) -> tuple:
     """Entries of Rodrigues' formula, n = w/|w|, from the half angle (1 − cos θ = 2 sin²(θ/2))."""
-    f, w1, w2, w3, n2 = _scaled(xp, w1, w2, w3, zero="axis")
+    f, w1, w2, w3, n2 = _scaled(xp, (w1, w2, w3), zero="axis")
     length = xp.sqrt(n2)
     n1, n2, n3 = w1 / length, w2 / length, w3 / length
     ch, sh = xp.cos_sin(theta / 2)  # of the half angle, instead of three of the angle

@@ -116,7 +116,7 @@ def run(kernel, comps, shape, count, symbolic=False, **branches):
 def _length(xp, x, y, z):
     """|(x, y, z)|, rescaled by a power of two where the squares would leave the float range;
     a length beyond the floats (only possible where they were rescaled) is refused."""
-    f, x, y, z, n2 = _scaled(xp, x, y, z)
+    f, x, y, z, n2 = _scaled(xp, (x, y, z))
     s = xp.sqrt(n2)
     if type(f) is int:  # f is the int 1 unless the squares were rescaled
         return s
@@ -151,7 +151,7 @@ def _log(xp, a, b, c, d, real=None) -> tuple:
     Computed on f q (f a power of two, 1 unless |q|² leaves the float range): the angle and
     the direction do not change, and ln|q| = ½ ln|f q|² − ln f.
     """
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="logarithm")
+    f, a, b, c, d, n2 = _scaled(xp, (a, b, c, d), zero="logarithm")
     s = _length(xp, b, c, d)
     if real is None:
         real = s == 0
@@ -175,7 +175,7 @@ def _power(xp, a, b, c, d, t, real=None) -> tuple:
     and the real part |q|^t cos(tφ) is the power of a real number (for a negative one,
     cos(tπ) = (−1)^t, defined for integers t only).
     """
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="logarithm (q ** t is exp(t log q))")
+    f, a, b, c, d, n2 = _scaled(xp, (a, b, c, d), zero="logarithm (q ** t is exp(t log q))")
     s = _length(xp, b, c, d)
     if real is None:
         real = s == 0
@@ -211,7 +211,7 @@ def _quaternion_rotvec(xp, a, b, c, d, negative=None, real=None) -> tuple:
     Branch ``negative`` (a < 0): the rotation vector of −q, the same rotation. Branch
     ``real`` (v = 0): the division by |v| = 0 is replaced by one, giving 0.
     """
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="rotation")
+    f, a, b, c, d, n2 = _scaled(xp, (a, b, c, d), zero="rotation")
     s = _length(xp, b, c, d)
     if negative is None:
         negative = a < 0
@@ -229,8 +229,8 @@ def _rotvec_matrix(xp, x, y, z, zero=None) -> tuple:
 
 def _angle_between(xp, a1, b1, c1, d1, a2, b2, c2, d2, negative=None) -> tuple:
     r"""θ = 2 atan2(|r⃗|, |r₀|) ∈ [0, π] for r = q* p. Branch ``negative``: r₀ < 0 (r → −r)."""
-    _, a1, b1, c1, d1, n1 = _scaled(xp, a1, b1, c1, d1, zero="rotation")
-    _, a2, b2, c2, d2, n2 = _scaled(xp, a2, b2, c2, d2, zero="rotation")
+    _, a1, b1, c1, d1, n1 = _scaled(xp, (a1, b1, c1, d1), zero="rotation")
+    _, a2, b2, c2, d2, n2 = _scaled(xp, (a2, b2, c2, d2), zero="rotation")
     w, x, y, z = _hamilton(xp, a1, -b1, -c1, -d1, a2, b2, c2, d2)
     if negative is None:
         negative = w < 0

@@ -44,7 +44,7 @@ def _shoemake(xp, u1, u2, u3) -> tuple:
 
 def _outer(xp, a, b, c, d) -> tuple:
     r"""The ten entries of :math:`q q^\mathsf{T} / |q|^2` on and above the diagonal, row by row."""
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="rotation")
+    f, a, b, c, d, n2 = _scaled(xp, (a, b, c, d), zero="rotation")
     r = 1 / n2
     ar, br, cr, dr = a * r, b * r, c * r, d * r
     return (a * ar, a * br, a * cr, a * dr,

@@ -1027,9 +1027,9 @@ def _squares(*x):
     return total
 
 
-def _scaled(xp, *x, zero: str | None = None) -> tuple:
-    """``(f, f x₁, f x₂, …, |f x|²)`` with f = 1, or a power of two where |x|² would leave
-    the floating-point range (never on symbols).
+def _scaled(xp, x: tuple, zero: str | None = None) -> tuple:
+    """``(f, f x₁, f x₂, …, |f x|²)`` for the components ``x = (x₁, x₂, …)``, with f = 1, or
+    a power of two where |x|² would leave the floating-point range (never on symbols).
 
     With ``zero`` (what a zero x has not, or for a 3-vector what it is), a zero x is refused,
     and |x|² is divided by: it is checked to be at least 2⁻⁹⁰⁰, which proves it nonzero.
@@ -1047,26 +1047,26 @@ def _scaled(xp, *x, zero: str | None = None) -> tuple:
 
 
 def _norm(xp, a, b, c, d) -> tuple:
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d)
+    f, a, b, c, d, n2 = _scaled(xp, (a, b, c, d))
     return (xp.sqrt(n2) / f,)
 
 
 def _inverse(xp, a, b, c, d) -> tuple:
     """q* / |q|² (computed on f q: q⁻¹ = f (f q)* / |f q|²)."""
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="inverse")
+    f, a, b, c, d, n2 = _scaled(xp, (a, b, c, d), zero="inverse")
     s = f / n2
     return a * s, -b * s, -c * s, -d * s
 
 
 def _normalized(xp, a, b, c, d) -> tuple:
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="direction (cannot normalise it)")
+    f, a, b, c, d, n2 = _scaled(xp, (a, b, c, d), zero="direction (cannot normalise it)")
     n = xp.sqrt(n2)
     return a / n, b / n, c / n, d / n
 
 
 def _matrix_entries(xp, a, b, c, d) -> tuple:
     """The nine entries of R(q) / |q|², row by row."""
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="rotation matrix")
+    f, a, b, c, d, n2 = _scaled(xp, (a, b, c, d), zero="rotation matrix")
     s = 2 / n2
     bs, cs, ds = b * s, c * s, d * s
     ab, ac, ad = a * bs, a * cs, a * ds
@@ -1079,7 +1079,7 @@ def _matrix_entries(xp, a, b, c, d) -> tuple:
 
 def _rotated(xp, a, b, c, d, x0, x1, x2) -> tuple:
     """q v q* / |q|² as v + a t + u × t with t = 2 u × v / |q|²: 22 multiplications, 1 division."""
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="rotation")
+    f, a, b, c, d, n2 = _scaled(xp, (a, b, c, d), zero="rotation")
     s = 2 / n2
     t0, t1, t2 = s * (c * x2 - d * x1), s * (d * x0 - b * x2), s * (b * x1 - c * x0)
     return (x0 + a * t0 + (c * t2 - d * t1),
@@ -1092,10 +1092,10 @@ def _axis_angle(xp, a, b, c, d, identity=None) -> tuple:
 
     Branch ``identity``: q⃗ = 0, where the axis is not defined and (1, 0, 0) is returned.
     """
-    f, a, b, c, d, n2 = _scaled(xp, a, b, c, d, zero="rotation")
+    f, a, b, c, d, n2 = _scaled(xp, (a, b, c, d), zero="rotation")
     # the vector part is rescaled on its own (by g), so that a tiny q⃗ next to a keeps its
     # direction: s = g |q⃗|
-    g, b, c, d, v2 = _scaled(xp, b, c, d)
+    g, b, c, d, v2 = _scaled(xp, (b, c, d))
     s = xp.sqrt(v2)
     if identity is None:
         identity = s == 0
@@ -1107,7 +1107,7 @@ def _axis_angle(xp, a, b, c, d, identity=None) -> tuple:
 
 def _from_axis_angle(xp, w1, w2, w3, theta) -> tuple:
     """(cos θ/2, sin θ/2 · w/|w|)."""
-    f, w1, w2, w3, n2 = _scaled(xp, w1, w2, w3, zero="axis")
+    f, w1, w2, w3, n2 = _scaled(xp, (w1, w2, w3), zero="axis")
     cos, sin = xp.cos_sin(theta / 2)
     s = sin / xp.sqrt(n2)
     return cos, s * w1, s * w2, s * w3

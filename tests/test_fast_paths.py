@@ -274,17 +274,17 @@ def test_exact_zero_vectors_need_no_rescaling_and_tiny_ones_are_rescaled():
     for n in (5, 1000):  # a short block (Python floats in the range check) and a long one
         x = rng.normal(size=(3, n))
         x[:, ::4] = 0.0
-        f, *_, n2 = _scaled(NP, *x)  # a zero vector is allowed: no pass rescales the block
+        f, *_, n2 = _scaled(NP, tuple(x))  # a zero vector is allowed: no pass rescales the block
         assert type(f) is int and np.array_equal(n2, (x * x).sum(axis=0))
         for tiny in ([1e-170, 0, 0], [1.0, 1e-200, 0], [5e-324, 5e-324, 0]):
             x[:, 1] = tiny  # squares that underflow: the block is rescaled, lengths right
-            f, *_, n2 = _scaled(NP, *x)
+            f, *_, n2 = _scaled(NP, tuple(x))
             assert type(f) is not int
             assert np.sqrt(n2[1]) / f[1] == pytest.approx(math.hypot(*tiny), rel=1e-15)
         with pytest.raises(ValueError, match="zero quaternion has no rotation"):
-            _scaled(NP, *np.zeros((4, n)), zero="rotation")
-    assert _scaled(PY, 0.0, 0.0, 0.0) == (1, 0.0, 0.0, 0.0, 0.0)
-    f, *_, n2 = _scaled(PY, 1e-170, 0.0, 0.0)
+            _scaled(NP, tuple(np.zeros((4, n))), zero="rotation")
+    assert _scaled(PY, (0.0, 0.0, 0.0)) == (1, 0.0, 0.0, 0.0, 0.0)
+    f, *_, n2 = _scaled(PY, (1e-170, 0.0, 0.0))
     assert f != 1 and math.sqrt(n2) / f == pytest.approx(1e-170, rel=1e-15)
     with pytest.raises(ValueError, match="axis has zero length"):
-        _scaled(PY, 0.0, 0.0, 0.0, zero="axis")
+        _scaled(PY, (0.0, 0.0, 0.0), zero="axis")
