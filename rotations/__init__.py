@@ -24,6 +24,13 @@ rescaled or refused). A few steps outside them follow the caller's state: the ei
 problems of ``mean`` and ``align_vectors``, the sums of ``align_vectors``, and the
 determinant and SVD of ``nearest_rotation``.
 
+numpy is the default and the reference. The optional extra ``compiled``
+(``pip install rotations[compiled]``, which brings numba) compiles the very kernels of the
+product, ``to_matrix`` and ``rotate`` into loops: with ``ROTATIONS_COMPILED=1`` in the
+environment when rotations is imported, batches of one shape run there, with the same
+results to the bit, and anything else (a broadcast, magnitudes that need rescaling, an
+error) takes the numpy path.
+
 >>> import rotations as rot
 >>> I, J, K = rot.Quaternion(0, 1, 0, 0), rot.Quaternion(0, 0, 1, 0), rot.Quaternion(0, 0, 0, 1)
 >>> I * J == K

@@ -182,6 +182,17 @@ def _threads() -> int:
 
 
 THREADS = _threads()
+
+
+def _compiled() -> bool:
+    """Whether ROTATIONS_COMPILED asks for the compiled loops (rotations._compiled)."""
+    env = os.environ.get("ROTATIONS_COMPILED", "").strip()
+    if env not in ("", "0", "1"):
+        raise ValueError(f"ROTATIONS_COMPILED must be 0 or 1, got {env!r}")
+    return env == "1"
+
+
+COMPILED = _compiled()
 _POOL: list = []
 _POOL_LOCK = threading.Lock()
 

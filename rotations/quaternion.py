@@ -22,6 +22,7 @@ from numpy.typing import ArrayLike
 from ._backend import (
     ATOL,
     BLOCK,
+    COMPILED,
     NP,
     PY,
     SP,
@@ -269,6 +270,10 @@ class Quaternion:
             return Quaternion._new(*prod, False)
         # an overflow is refused: numpy raises at the first one (then no product is finite)
         shape = s1 if s1 == s2 else np.broadcast_shapes(s1, s2)
+        if _fast is not None:  # the compiled loop, where it applies (else None)
+            out = _fast.product(comps[:4], comps[4:], shape)
+            if out is not None:
+                return Quaternion._new(out[0], out[1], out[2], out[3], False)
         try:
             if math.prod(shape) <= BLOCK_SMALL:  # one short block: the kernel on the components
                 prod = run_kernel(_hamilton, (NP, *comps), over="raise")
@@ -541,6 +546,10 @@ class Quaternion:
         if type(self.a) is float or self.shape == ():  # a single one: Python floats
             return np.array(_matrix_entries(PY, *self.components())).reshape(3, 3)
         shape = self.shape
+        if _fast is not None:  # the compiled loop, where it applies (else None)
+            out = _fast.to_matrix(self.components(), shape)
+            if out is not None:
+                return out
         comps = [flat(x, shape) for x in self.components()]
         # entries of at most 3 in size cannot overflow once |q|² is in range (see normalized)
         return blocked(partial(_matrix_entries, NP), comps, 9, False, shape, (3, 3), over="raise")
@@ -603,6 +612,10 @@ class Quaternion:
             r = _rotated(PY, *self.components(), *x.tolist())
             return np.array(r), _plain(*self.components(), r)
         shape, batch = self.shape, x.shape[:-1]
+        if _fast is not None and shape == batch:  # the compiled loop, where it applies
+            out = _fast.rotate(self.components(), x, shape)
+            if out is not None:
+                return out, True
         if shape != batch:
             shape = np.broadcast_shapes(shape, batch)
         ins = [flat_or_scalar(c, shape) for c in self.components()] + [
@@ -1184,3 +1197,14 @@ def _slerp(xp, a0, b0, c0, d0, a1, b1, c1, d1, t, flip=None, small=None, longway
 
 def _slerp_long(xp, *args):
     return _slerp(xp, *args, longway=True)
+
+
+# the compiled loops over the kernels above (the optional extra), when ROTATIONS_COMPILED=1
+_fast = None
+if COMPILED:
+    try:
+        from . import _compiled as _fast  # noqa: E402 - it compiles the kernels defined above
+    except ImportError as exc:
+        raise ImportError(
+            "ROTATIONS_COMPILED=1 needs numba (pip install 'rotations[compiled]')"
+        ) from exc

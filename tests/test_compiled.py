@@ -1,0 +1,179 @@
+"""The compiled loops (rotations._compiled, the optional extra) against the numpy kernels:
+the same bits where they apply, and where they do not the numpy path, with the same
+result or the same error."""
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from conftest import EDGE_ROTATIONS, GRID_QUATERNIONS, ROOT, SEED
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import rotations._backend as backend
+import rotations.quaternion as qmod
+from rotations import Quaternion
+
+if os.environ.get("CI"):
+    import numba  # noqa: F401 - under CI the extra is tested, never skipped
+else:
+    pytest.importorskip("numba")
+
+from rotations import _compiled  # noqa: E402
+
+OPS = {
+    "product": lambda q, p, v: (q * p).to_array(),
+    "to_matrix": lambda q, p, v: q.to_matrix(),
+    "rotate": lambda q, p, v: q.rotate(v),
+}
+
+
+def both(op, q, p, v):
+    """The result (or the ValueError's message) of ``op`` on the numpy path and compiled."""
+    out = []
+    for fast in (None, _compiled):
+        saved, qmod._fast = qmod._fast, fast
+        try:
+            out.append(OPS[op](q, p, v))
+        except ValueError as exc:
+            out.append(str(exc))
+        finally:
+            qmod._fast = saved
+    return out
+
+
+def assert_same(op, q, p, v):
+    numpy_path, compiled = both(op, q, p, v)
+    if isinstance(numpy_path, str):
+        assert compiled == numpy_path
+    else:
+        assert compiled.shape == numpy_path.shape and compiled.dtype == numpy_path.dtype
+        assert np.array_equal(compiled, numpy_path)  # every bit, signed zeros aside
+        assert np.array_equal(np.signbit(compiled), np.signbit(numpy_path))
+
+
+def batch(x) -> Quaternion:
+    return Quaternion.from_array(np.asarray(x, dtype=float))
+
+
+@pytest.mark.parametrize("op", OPS)
+@pytest.mark.parametrize("shape", [(1,), (10,), (7, 5), (1000,)])
+def test_random_batches_give_the_same_bits(op, shape):
+    rng = np.random.default_rng(SEED)
+    q, p = batch(rng.normal(size=(*shape, 4))), batch(rng.normal(size=(*shape, 4)))
+    assert_same(op, q, p, rng.normal(size=(*shape, 3)))
+
+
+@pytest.mark.parametrize("op", OPS)
+def test_a_batch_shared_among_threads(op, monkeypatch):
+    """Longer than two blocks: split among two worker threads, whatever the machine has."""
+    monkeypatch.setattr(backend, "THREADS", 2)
+    n = 2 * backend.BLOCK * 2 + 3
+    rng = np.random.default_rng(SEED)
+    q, p = batch(rng.normal(size=(n, 4))), batch(rng.normal(size=(n, 4)))
+    assert_same(op, q, p, rng.normal(size=(n, 3)))
+
+
+@pytest.mark.parametrize("op", OPS)
+def test_named_hard_cases(op):
+    edges = [
+        Quaternion.from_axis_angle(np.array(axis) / np.linalg.norm(axis), angle).to_array()
+        for axis, angle in EDGE_ROTATIONS.values()
+    ]
+    q = batch(edges + GRID_QUATERNIONS)
+    p = batch(GRID_QUATERNIONS + edges)
+    v = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 1.0], [1e-8, 2.0, -3.0]] * 30)[: len(q)]
+    assert_same(op, q, p, v)
+
+
+def test_the_compiled_loops_are_taken():
+    """Ordinary input runs compiled (the loops do not give up on it)."""
+    rng = np.random.default_rng(SEED)
+    q, p = (tuple(rng.normal(size=(4, 50))) for _ in range(2))
+    assert _compiled.product(q, p, (50,)) is not None
+    assert _compiled.to_matrix(q, (50,)) is not None
+    assert _compiled.rotate(q, rng.normal(size=(50, 3)), (50,)) is not None
+
+
+HARD = {
+    "a zero quaternion": ([0.0, 0.0, 0.0, 0.0], [1.0, 2.0, 3.0]),
+    "huge components": ([1e200, -3e199, 0.0, 2e200], [1.0, 2.0, 3.0]),
+    "tiny components": ([1e-200, 3e-201, 0.0, -2e-200], [1.0, 2.0, 3.0]),
+    "subnormal components": ([5e-324, 0.0, 1e-310, 0.0], [1.0, 2.0, 3.0]),
+    "a tiny vector entry": ([0.5, 0.5, -0.5, 0.5], [1.0, 1e-300, 0.0]),
+    "subnormal vector entries": ([0.5, 0.5, -0.5, 0.5], [1e-310, 3e-310, -2e-310]),
+    "a product that underflows": ([1.0, 1e-160, 0.0, 0.0], [0.0, 1e-160, 1.0]),
+    "a tiny q and a tiny vector": ([1e-100, 2e-100, 3e-100, 1e-100], [1e-220, 0.0, 1e-210]),
+    "a huge vector": ([0.5, 0.5, -0.5, 0.5], [1e300, -1e300, 1e299]),
+    "components past the compiled range": ([2.0**121, 1.0, 0.0, 0.0], [1.0, 2.0, 3.0]),
+    "entries just inside it": ([2.0**-120, 2.0**120, 0.0, 0.0], [2.0**-120, 0.0, 2.0**120]),
+    "a product that overflows": ([1e200, 1e200, 1e200, 1e200], [1.0, 0.0, 0.0]),
+}
+
+
+@pytest.mark.parametrize("op", OPS)
+@pytest.mark.parametrize("case", HARD, ids=list(HARD))
+def test_hard_input_gives_what_the_numpy_path_gives(op, case):
+    """One hard row among ordinary ones: the loop gives up and the numpy path computes (or
+    refuses) the batch, with the same result or message."""
+    rng = np.random.default_rng(SEED)
+    q = rng.normal(size=(9, 4))
+    v = rng.normal(size=(9, 3))
+    q[4], v[4] = HARD[case]
+    p = q[::-1]  # row 4 meets itself: q₄ q₄ overflows for the huge components
+    assert_same(op, batch(q), batch(p), v)
+
+
+def test_broadcasts_and_strided_components():
+    rng = np.random.default_rng(SEED)
+    q, p = batch(rng.normal(size=(5, 1, 4))), batch(rng.normal(size=(1, 4, 4)))
+    assert_same("product", q, p, None)  # a broadcast: the numpy path
+    assert_same("rotate", q, p, rng.normal(size=(5, 4, 3)))
+    long = batch(rng.normal(size=(40, 4)))
+    strided = long[::3]  # components that are strided views
+    assert not strided.a.flags.c_contiguous
+    for op in OPS:
+        assert_same(op, strided, long[1::3], rng.normal(size=(14, 6))[:, ::2])
+
+
+finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
+
+
+@settings(max_examples=300)
+@given(st.lists(finite, min_size=4, max_size=4), st.lists(finite, min_size=4, max_size=4),
+       st.lists(finite, min_size=3, max_size=3))  # fmt: skip
+def test_property_any_floats(q, p, v):
+    """Any finite components, the extreme ones included: the same bits or the same error."""
+    qs, ps, vs = batch([q, [0.5, 0.5, 0.5, 0.5]]), batch([p, q]), np.array([v, v])
+    for op in OPS:
+        assert_same(op, qs, ps, vs)
+
+
+def run(code: str, **env) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                          text=True, env={**os.environ, **env}, timeout=600)  # fmt: skip
+
+
+def test_switched_on_and_checked_at_import():
+    on = run("import rotations.quaternion as q; print(q._fast.__name__)", ROTATIONS_COMPILED="1")
+    assert on.returncode == 0 and on.stdout.strip() == "rotations._compiled"
+    off = run("import rotations.quaternion as q; print(q._fast)", ROTATIONS_COMPILED="0")
+    assert off.returncode == 0 and off.stdout.strip() == "None"
+    bad = run("import rotations", ROTATIONS_COMPILED="yes")
+    assert bad.returncode != 0 and "ROTATIONS_COMPILED must be 0 or 1, got 'yes'" in bad.stderr
+
+
+def test_the_same_tests_pass_compiled():
+    """The library's doctests and the suite (but the book, the site and the planted
+    mutants of the numpy kernels), run again with the compiled loops."""
+    skip = ["book", "site", "lab", "mutants", "compiled"]
+    done = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-x", "rotations",
+         "tests", *(f"--ignore=tests/test_{name}.py" for name in skip)],
+        cwd=ROOT, capture_output=True, text=True, timeout=1800,
+        env={**os.environ, "ROTATIONS_COMPILED": "1"},
+    )  # fmt: skip
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    assert " passed" in done.stdout
