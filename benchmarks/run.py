@@ -4,16 +4,18 @@ The peers are scipy's ``Rotation``, numpy-quaternion, quaternionic, rowan, pytra
 transforms3d and pyquaternion (each when installed: ``benchmarks/requirements.txt``, which
 ``make bench`` installs). The library itself never imports them.
 
-For every operation and batch size N each library gets the same inputs, prepared outside
-the timed region in its own types and conventions (scalar-last quaternions, extrinsic or
+For every operation and batch size N each library gets the same inputs, prepared outside the
+timed region in its own types and conventions (scalar-last quaternions, extrinsic or
 intrinsic angles, ...), and its result is checked to be the same mathematical object as
 rotations' (up to the sign of a quaternion) before anything is timed. The timings are
 interleaved: every round times every case once, and the best of k rounds is kept, so that
 the load of a shared machine falls on all libraries alike. rotations is timed with its
 default threads and with one thread (``rotations._backend.THREADS = 1``, what
-``ROTATIONS_THREADS=1`` sets at import). At the largest N the memory floor of an operation
-is a plain ``np.add`` that moves as many bytes as the operation reads and writes, and the
-peak memory of rotations is measured with tracemalloc and compared with its output.
+``ROTATIONS_THREADS=1`` sets at import), and where it has them with the compiled loops of
+the optional extra (``rotations.quaternion._fast``, what ``ROTATIONS_COMPILED=1`` sets). At
+the largest N the memory floor of an operation is a plain ``np.add`` that moves as many
+bytes as the operation reads and writes, and the peak memory of rotations is measured with
+tracemalloc and compared with its output.
 
 Run with ``make bench`` (or ``python benchmarks/run.py``; ``--quick`` for a short run).
 """
@@ -42,11 +44,17 @@ from scipy.spatial.transform import Rotation, Slerp
 
 import rotations as rot
 import rotations._backend as backend
+import rotations.quaternion as qmod
 from rotations import Quaternion
+
+try:  # the optional extra: numba's loops over the kernels of three operations
+    from rotations import _compiled
+except ImportError:
+    _compiled = None
 
 HERE = Path(__file__).resolve().parent
 
-OURS, OURS_1 = "rotations", "rotations (1 thread)"
+OURS, OURS_1, OURS_C = "rotations", "rotations (1 thread)", "rotations (compiled)"
 FLOOR = "memory floor"
 # (import name, distribution name); the distribution gives the version
 PEERS = {
@@ -161,8 +169,11 @@ def _quat_of(q: Quaternion) -> np.ndarray:
     return q.to_array()
 
 
-def _ours(prepare, call, common=np.asarray) -> list[Case]:
-    return [Case(OURS, prepare, call, common), Case(OURS_1, prepare, call, common)]
+def _ours(prepare, call, common=np.asarray, compiled=False) -> list[Case]:
+    cases = [Case(OURS, prepare, call, common), Case(OURS_1, prepare, call, common)]
+    if compiled and _compiled is not None:
+        cases.append(Case(OURS_C, prepare, call, common))
+    return cases
 
 
 def _Q(d, key="q"):
@@ -203,7 +214,7 @@ def operations() -> list[Operation]:
     qa = np.asarray
     op(
         "product", "quat", 12,
-        _ours(lambda d: (_Q(d), _Q(d, "p")), lambda x: x[0] * x[1], _quat_of),
+        _ours(lambda d: (_Q(d), _Q(d, "p")), lambda x: x[0] * x[1], _quat_of, compiled=True),
         *peers(
             scipy=Case("scipy", lambda d: (_scipy_q(d), _scipy_q(d, "p")),
                        lambda x: x[0] * x[1], lambda r: r.as_quat(scalar_first=True)),
@@ -223,7 +234,7 @@ def operations() -> list[Operation]:
     )  # fmt: skip
     op(
         "quaternion → matrix", "array", 13,
-        _ours(_Q, lambda q: q.to_matrix()),
+        _ours(_Q, lambda q: q.to_matrix(), compiled=True),
         *peers(
             scipy=Case("scipy", _scipy_q, lambda r: r.as_matrix()),
             numpy_quaternion=Case("numpy-quaternion", lambda d: _npq(d["q"]),
@@ -265,7 +276,7 @@ def operations() -> list[Operation]:
     )  # fmt: skip
     op(
         "rotate vectors", "array", 10,
-        _ours(lambda d: (_Q(d), d["v"]), lambda x: x[0].rotate(x[1])),
+        _ours(lambda d: (_Q(d), d["v"]), lambda x: x[0].rotate(x[1]), compiled=True),
         *peers(
             scipy=Case("scipy", lambda d: (_scipy_q(d), d["v"]), lambda x: x[0].apply(x[1])),
             # their rotate_vectors rotates every vector by every quaternion (an outer
@@ -436,9 +447,10 @@ def difference(kind: str, x, y) -> float:
 # --- timing ----------------------------------------------------------------------------------
 
 
-def _sample(f, x, calls: int, threads: int) -> tuple[float, float]:
+def _sample(f, x, calls: int, threads: int, compiled: bool = False) -> tuple[float, float]:
     """Seconds per call: elapsed, and processor time of the whole process (all threads)."""
     backend.THREADS = threads
+    qmod._fast = _compiled if compiled else None
     try:
         start, cpu = time.perf_counter(), time.process_time()
         for _ in range(calls):
@@ -446,13 +458,14 @@ def _sample(f, x, calls: int, threads: int) -> tuple[float, float]:
         return (time.perf_counter() - start) / calls, (time.process_time() - cpu) / calls
     finally:
         backend.THREADS = DEFAULT_THREADS
+        qmod._fast = None
 
 
-def _calls(f, x, threads: int, target: float) -> int:
+def _calls(f, x, threads: int, target: float, compiled: bool) -> int:
     """Calls per sample so that one sample lasts about ``target`` seconds."""
     calls = 1
     while True:
-        t = _sample(f, x, calls, threads)[0] * calls
+        t = _sample(f, x, calls, threads, compiled)[0] * calls
         if t >= target or calls >= 1 << 16:
             return calls
         calls = min(1 << 16, max(calls * 2, int(calls * target / max(t, 1e-9) * 1.2)))
@@ -469,6 +482,7 @@ class Timed:
     f: Callable
     x: Any
     threads: int
+    compiled: bool = False
     calls: int = 1
     best: float = math.inf
     best_cpu: float = math.inf
@@ -485,9 +499,11 @@ def measure(ops: list[Operation], n: int, rounds: int, target: float, floor: boo
             if not (c.single if n == 1 else c.batch):
                 continue
             x = c.prepare(base)
+            qmod._fast = _compiled if c.lib == OURS_C else None
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 out = c.call(x)  # also compiles numba code before timing
+            qmod._fast = None
             if c.lib == OURS:
                 ref = c.common(out)
             elif c.lib != OURS_1 and o.compare is not None:
@@ -500,7 +516,7 @@ def measure(ops: list[Operation], n: int, rounds: int, target: float, floor: boo
                     )
                     continue
             threads = 1 if c.lib == OURS_1 else DEFAULT_THREADS
-            timed.append(Timed(o.name, c.lib, c.call, x, threads))
+            timed.append(Timed(o.name, c.lib, c.call, x, threads, c.lib == OURS_C))
         if floor and o.floats_moved:
             length = o.floats_moved * n // 3  # np.add reads two arrays and writes one
             a, b, out = np.ones(length), np.ones(length), np.empty(length)
@@ -509,7 +525,7 @@ def measure(ops: list[Operation], n: int, rounds: int, target: float, floor: boo
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         for t in timed:
-            t.calls = _calls(t.f, t.x, t.threads, target)
+            t.calls = _calls(t.f, t.x, t.threads, target, t.compiled)
         gc.collect()
         gc.disable()
         try:
@@ -518,7 +534,7 @@ def measure(ops: list[Operation], n: int, rounds: int, target: float, floor: boo
                 # the same neighbour
                 shift = (r * 7) % len(timed)
                 for t in timed[shift:] + timed[:shift]:
-                    wall, cpu = _sample(t.f, t.x, t.calls, t.threads)
+                    wall, cpu = _sample(t.f, t.x, t.calls, t.threads, t.compiled)
                     t.best, t.best_cpu = min(t.best, wall), min(t.best_cpu, cpu)
         finally:
             gc.enable()
@@ -556,7 +572,7 @@ def rows_of(ops, results, sizes) -> list[dict]:
             times = results[n]["times"]
             ours = times[(o.name, OURS)]
             peers = {lib: t for (name, lib), t in times.items()
-                     if name == o.name and lib not in (OURS, OURS_1, FLOOR)}  # fmt: skip
+                     if name == o.name and lib not in (OURS, OURS_1, OURS_C, FLOOR)}  # fmt: skip
             row = {"operation": o.name, "n": n, "ours_s": ours,
                    "ours_1thread_s": times[(o.name, OURS_1)]}  # fmt: skip
             if "scipy" in peers:  # the keys the why-quaternions chapter reads
@@ -568,6 +584,12 @@ def rows_of(ops, results, sizes) -> list[dict]:
                 row["fastest_peer"], row["fastest_peer_s"] = fastest, peers[fastest]
                 row["ratio_fastest"] = ours / peers[fastest]
                 row["ratio_fastest_1thread"] = row["ours_1thread_s"] / peers[fastest]
+                # with the optional extra on: the compiled loops where an operation has them
+                row["ratio_fastest_extra"] = row["ratio_fastest"]
+                if (o.name, OURS_C) in times:
+                    row["ours_compiled_s"] = times[(o.name, OURS_C)]
+                    row["ratio_fastest_compiled"] = row["ours_compiled_s"] / peers[fastest]
+                    row["ratio_fastest_extra"] = row["ratio_fastest_compiled"]
                 plain = {k: v for k, v in peers.items() if k not in COMPILED}
                 if plain:
                     best = min(plain, key=plain.get)
@@ -632,14 +654,18 @@ def targets(main_ops, get, sizes) -> list[str]:
         if any(r and "floor_multiple" in r for _, r in rows):
             out.append("| product, quaternion → matrix, rotate within 4 × the memory floor | "
                        f"{'yes' if not bad else 'no'} | {', '.join(bad) or '–'} |")  # fmt: skip
-    if 1000 in sizes:
-        check("N = 1,000: ≤ 2.0 × the fastest peer", 1000, "ratio_fastest", 2.0)
-        ratios = [get[(o.name, 1000)]["ratio_fastest"] for o in main_ops]
-        geo = math.exp(sum(map(math.log, ratios)) / len(ratios))
-        out.append(f"| N = 1,000: geometric mean ≤ 1.2 | {'yes' if geo <= 1.2 else 'no'} | "
-                   f"{geo:.2f} |")  # fmt: skip
-    if 10 in sizes:
-        check("N = 10: ≤ 5 × the fastest peer", 10, "ratio_fastest", 5.0)
+    extra = any("ratio_fastest_compiled" in r for r in get.values())
+    for key, how in [("ratio_fastest", "")] + [("ratio_fastest_extra", ", compiled extra")] * extra:
+        if 1000 in sizes:
+            check(f"N = 1,000{how}: ≤ 2.0 × the fastest peer", 1000, key, 2.0)
+            ratios = [get[(o.name, 1000)][key] for o in main_ops]
+            geo = math.exp(sum(map(math.log, ratios)) / len(ratios))
+            out.append(f"| N = 1,000{how}: geometric mean ≤ 1.2 | "
+                       f"{'yes' if geo <= 1.2 else 'no'} | {geo:.2f} |")  # fmt: skip
+        if 10 in sizes:
+            check(f"N = 10{how}: ≤ 5 × the fastest peer", 10, key, 5.0)
+        if big >= 10**6 and how:
+            check(f"N = {big:,}{how}: ≤ 1.0 × the fastest peer", big, key, 1.0)
     if 1 in sizes:
         check("N = 1: ≤ 1.0 × the fastest pure-Python/NumPy peer", 1, "ratio_fastest_plain", 1.0)
         r = get.get(("product", 1))
@@ -686,6 +712,21 @@ def summary(ops, rows, meta) -> str:
     for o in main_ops:
         cells = [cell(get.get((o.name, n)), "ratio_fastest", "fastest_peer") for n in sizes]
         lines.append(f"| {o.name} | " + " | ".join(cells) + " |")
+    compiled = [o for o in main_ops if any("ratio_fastest_compiled" in get.get((o.name, n), {})
+                                           for n in sizes)]  # fmt: skip
+    if compiled:
+        lines += [
+            "",
+            "With the optional extra `compiled` (`ROTATIONS_COMPILED=1`: numba's loops over "
+            "the kernels of these three operations; the others are as above):",
+            "",
+            head + " |",
+            "|---|" + "---|" * len(sizes),
+        ]
+        for o in compiled:
+            cells = [cell(get.get((o.name, n)), "ratio_fastest_compiled", "fastest_peer")
+                     for n in sizes]  # fmt: skip
+            lines.append(f"| {o.name} | " + " | ".join(cells) + " |")
     for n in sizes:
         ratios = [get[(o.name, n)]["ratio_fastest"] for o in main_ops]
         if not ratios:  # --only chose none of the main operations

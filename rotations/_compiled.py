@@ -111,40 +111,54 @@ def _run(loop, ins: list, out: np.ndarray, n: int, axis: int) -> bool:
     return all([job.result() for job in jobs])
 
 
-def _flat(comps, shape) -> list | None:
-    """The components flattened, if they all are arrays of the batch shape (no broadcast)."""
+def _flat(q, p=None) -> list | None:
+    """The components of ``q`` (and ``p``) flattened, if they all are float arrays of one
+    shape (no broadcast, no symbols)."""
+    comps = (q.a, q.b, q.c, q.d) if p is None else (q.a, q.b, q.c, q.d, p.a, p.b, p.c, p.d)
+    shape = q.a.shape if type(q.a) is np.ndarray else None
     for x in comps:
-        if type(x) is not np.ndarray or x.shape != shape:
+        if type(x) is not np.ndarray or x.shape != shape or x.dtype != _F64:
             return None
     return list(comps) if len(shape) == 1 else [x.reshape(-1) for x in comps]
 
 
-def product(p: tuple, q: tuple, shape: tuple) -> np.ndarray | None:
-    """The components ``(4, *shape)`` of the products, or None (the numpy path computes)."""
-    ins = _flat((*p, *q), shape)
+_F64 = np.dtype(float)
+
+
+def product(q, p):
+    """The products ``q p`` (a Quaternion), or None: the numpy path computes them."""
+    ins = _flat(q, p)
     if ins is None:
         return None
-    n = len(ins[0])
+    n, shape = len(ins[0]), q.a.shape
     out = np.empty((4, n))
-    return out.reshape((4, *shape)) if _run(_product_loop, ins, out, n, 1) else None
+    if not _run(_product_loop, ins, out, n, 1):
+        return None
+    if len(shape) != 1:
+        out = out.reshape((4, *shape))
+    return _q.Quaternion._new(out[0], out[1], out[2], out[3], False)
 
 
-def to_matrix(q: tuple, shape: tuple) -> np.ndarray | None:
-    """The matrices ``(*shape, 3, 3)``, or None (the numpy path computes)."""
-    ins = _flat(q, shape)
+def to_matrix(q) -> np.ndarray | None:
+    """The matrices ``(*shape, 3, 3)`` of ``q``, or None: the numpy path computes them."""
+    ins = _flat(q)
     if ins is None:
         return None
     n = len(ins[0])
     out = np.empty((n, 3, 3))
-    return out.reshape((*shape, 3, 3)) if _run(_matrix_loop, ins, out, n, 0) else None
+    return out.reshape((*q.a.shape, 3, 3)) if _run(_matrix_loop, ins, out, n, 0) else None
 
 
-def rotate(q: tuple, v: np.ndarray, shape: tuple) -> np.ndarray | None:
-    """The rotated vectors ``(*shape, 3)`` of ``v (*shape, 3)``, or None (the numpy path)."""
-    ins = _flat(q, shape)
-    if ins is None or v.shape[:-1] != shape:
+def rotate(q, v) -> np.ndarray | None:
+    """The vectors ``v`` (a float array of shape ``(*shape, 3)``) rotated by ``q``, or
+    None: the numpy path computes them (and checks ``v``; the loop refuses inf and NaN)."""
+    ins = _flat(q)
+    if ins is None or type(v) is not np.ndarray or v.dtype != _F64:
+        return None
+    shape = q.a.shape
+    if v.shape != (*shape, 3):
         return None
     n = len(ins[0])
     out = np.empty((n, 3))
     ok = _run(_rotate_loop, [*ins, v.reshape(n, 3)], out, n, 0)
-    return out.reshape((*shape, 3)) if ok else None
+    return out.reshape(v.shape) if ok else None

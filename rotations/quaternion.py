@@ -259,6 +259,10 @@ class Quaternion:
             return q
         if not isinstance(other, Quaternion):
             return self._scaled(other)
+        if _fast is not None:  # the compiled loop, where it applies (else None)
+            prod = _fast.product(self, other)
+            if prod is not None:
+                return prod
         comps = (*self.components(), *other.components())
         if self.symbolic or other.symbolic:
             return Quaternion._new(*_hamilton(SP, *comps), True)
@@ -270,10 +274,6 @@ class Quaternion:
             return Quaternion._new(*prod, False)
         # an overflow is refused: numpy raises at the first one (then no product is finite)
         shape = s1 if s1 == s2 else np.broadcast_shapes(s1, s2)
-        if _fast is not None:  # the compiled loop, where it applies (else None)
-            out = _fast.product(comps[:4], comps[4:], shape)
-            if out is not None:
-                return Quaternion._new(out[0], out[1], out[2], out[3], False)
         try:
             if math.prod(shape) <= BLOCK_SMALL:  # one short block: the kernel on the components
                 prod = run_kernel(_hamilton, (NP, *comps), over="raise")
@@ -541,15 +541,15 @@ class Quaternion:
                [ 1.,  0.,  0.],
                [ 0.,  0.,  1.]])
         """
+        if _fast is not None:  # the compiled loop, where it applies (else None)
+            out = _fast.to_matrix(self)
+            if out is not None:
+                return out
         if self.symbolic:
             return assemble(_rows(_matrix_entries(SP, *self.components())), True)
         if type(self.a) is float or self.shape == ():  # a single one: Python floats
             return np.array(_matrix_entries(PY, *self.components())).reshape(3, 3)
         shape = self.shape
-        if _fast is not None:  # the compiled loop, where it applies (else None)
-            out = _fast.to_matrix(self.components(), shape)
-            if out is not None:
-                return out
         comps = [flat(x, shape) for x in self.components()]
         # entries of at most 3 in size cannot overflow once |q|² is in range (see normalized)
         return blocked(partial(_matrix_entries, NP), comps, 9, False, shape, (3, 3), over="raise")
@@ -595,6 +595,10 @@ class Quaternion:
     def _rotate(self, v, over: str = "raise", under: str = "raise") -> tuple:
         """The rotated vectors and whether they are right as they are: no product in the
         kernel under- or overflowed (symbols: always). Else ``(None, False)`` for a batch."""
+        if _fast is not None:  # the compiled loop, where it applies (else None)
+            out = _fast.rotate(self, v)
+            if out is not None:
+                return out, True
         if type(self.a) is float:
             x = finite_floats(v, 3)
             if x is not None:  # one rotation of one vector: Python floats
@@ -612,10 +616,6 @@ class Quaternion:
             r = _rotated(PY, *self.components(), *x.tolist())
             return np.array(r), _plain(*self.components(), r)
         shape, batch = self.shape, x.shape[:-1]
-        if _fast is not None and shape == batch:  # the compiled loop, where it applies
-            out = _fast.rotate(self.components(), x, shape)
-            if out is not None:
-                return out, True
         if shape != batch:
             shape = np.broadcast_shapes(shape, batch)
         ins = [flat_or_scalar(c, shape) for c in self.components()] + [

@@ -91,10 +91,12 @@ def test_named_hard_cases(op):
 def test_the_compiled_loops_are_taken():
     """Ordinary input runs compiled (the loops do not give up on it)."""
     rng = np.random.default_rng(SEED)
-    q, p = (tuple(rng.normal(size=(4, 50))) for _ in range(2))
-    assert _compiled.product(q, p, (50,)) is not None
-    assert _compiled.to_matrix(q, (50,)) is not None
-    assert _compiled.rotate(q, rng.normal(size=(50, 3)), (50,)) is not None
+    for shape in [(50,), (5, 10)]:
+        q, p = batch(rng.normal(size=(*shape, 4))), batch(rng.normal(size=(*shape, 4)))
+        assert _compiled.product(q, p) is not None
+        assert _compiled.to_matrix(q) is not None
+        assert _compiled.rotate(q, rng.normal(size=(*shape, 3))) is not None
+    assert _compiled.rotate(q, [[1.0, 2.0, 3.0]] * 50) is None  # a list: the numpy path
 
 
 HARD = {
