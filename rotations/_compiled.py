@@ -60,15 +60,17 @@ def _plain(x) -> bool:
 
 
 # Each loop computes every entry and folds one flag with &, a reduction the compiler
-# vectorises (a sum of the entries times 0 or an early return would keep it scalar).
+# vectorises (a sum of the entries times 0 or an early return would keep it scalar), and
+# reads and writes flat arrays (the strides of a 2-d one, unknown when compiling, would
+# keep it scalar too).
 
 
 @numba.njit(nogil=True)
-def _product_loop(a1, b1, c1, d1, a2, b2, c2, d2, out) -> bool:
+def _product_loop(a1, b1, c1, d1, a2, b2, c2, d2, o0, o1, o2, o3) -> bool:
     ok = True
-    for i in range(out.shape[1]):
+    for i in range(len(o0)):
         r = _hamilton(None, a1[i], b1[i], c1[i], d1[i], a2[i], b2[i], c2[i], d2[i])
-        out[0, i], out[1, i], out[2, i], out[3, i] = r
+        o0[i], o1[i], o2[i], o3[i] = r
         s = r[0] + r[1] + r[2] + r[3]
         ok &= s - s == 0.0  # False for inf or NaN (or a sum that overflows: numpy decides)
     return ok
@@ -76,48 +78,73 @@ def _product_loop(a1, b1, c1, d1, a2, b2, c2, d2, out) -> bool:
 
 @numba.njit(nogil=True)
 def _matrix_loop(a, b, c, d, out) -> bool:
+    """``out``: the matrices' entries, flat, row by row."""
     ok = True
-    for i in range(out.shape[0]):
+    for i in range(len(a)):
         r = _matrix_entries(None, a[i], b[i], c[i], d[i])
-        out[i, 0, 0], out[i, 0, 1], out[i, 0, 2] = r[0], r[1], r[2]
-        out[i, 1, 0], out[i, 1, 1], out[i, 1, 2] = r[3], r[4], r[5]
-        out[i, 2, 0], out[i, 2, 1], out[i, 2, 2] = r[6], r[7], r[8]
+        for k in range(9):
+            out[9 * i + k] = r[k]
         ok &= r[0] == r[0]  # NaN where |q|² is out of range
+    return ok
+
+
+@numba.njit(inline="always")
+def _all_plain(x) -> bool:
+    ok = True
+    for j in range(len(x)):
+        ok &= _plain(x[j])
+    return ok
+
+
+@numba.njit
+def _rotate_chunk(a, b, c, d, v, out) -> bool:
+    ok = _all_plain(a) & _all_plain(b) & _all_plain(c) & _all_plain(d) & _all_plain(v)
+    for i in range(len(a)):
+        r = _rotated(None, a[i], b[i], c[i], d[i], v[3 * i], v[3 * i + 1], v[3 * i + 2])
+        out[3 * i], out[3 * i + 1], out[3 * i + 2] = r
+        ok &= r[0] == r[0]  # NaN where |q|² is out of range (a zero q)
     return ok
 
 
 @numba.njit(nogil=True)
 def _rotate_loop(a, b, c, d, v, out) -> bool:
+    """``v``, ``out``: the vectors' entries, flat; the entries are checked a chunk at a
+    time, each chunk's just before its rotations (then in the cache)."""
     ok = True
-    for i in range(out.shape[0]):
-        x0, x1, x2 = v[i, 0], v[i, 1], v[i, 2]
-        r = _rotated(None, a[i], b[i], c[i], d[i], x0, x1, x2)
-        out[i, 0], out[i, 1], out[i, 2] = r
-        ok &= (_plain(a[i]) & _plain(b[i]) & _plain(c[i]) & _plain(d[i])
-               & _plain(x0) & _plain(x1) & _plain(x2) & (r[0] == r[0]))  # fmt: skip
+    n = len(a)
+    for i in range(0, n, _CHUNK):
+        j = min(n, i + _CHUNK)
+        ok &= _rotate_chunk(a[i:j], b[i:j], c[i:j], d[i:j], v[3 * i : 3 * j], out[3 * i : 3 * j])
     return ok
 
 
-def _run(loop, ins: list, out: np.ndarray, n: int, axis: int) -> bool:
-    """``loop(*ins, out)``, shared among the worker threads for a long batch (the loops
-    release the GIL); ``axis`` is the axis of ``out`` along the batch."""
+_CHUNK = 4096  # a loop over slices (a loop over start:stop of the whole arrays stays scalar)
+
+
+def _run(loop, ins: list, n: int) -> bool:
+    """``loop(*ins)``, shared among the worker threads for a long batch (the loops release
+    the GIL); an input (or output) of k n entries holds k per item."""
     workers = min(_backend.THREADS, n // (2 * _backend.BLOCK))
     if workers <= 1:
-        return loop(*ins, out)
+        return loop(*ins)
     bounds = np.linspace(0, n, workers + 1).astype(int).tolist()
-    parts = [slice(lo, hi) for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)]
-    cut = (slice(None),) * axis
-    jobs = [_backend._pool().submit(loop, *(x[s] for x in ins), out[(*cut, s)]) for s in parts]
+    jobs = []
+    for lo, hi in zip(bounds[:-1], bounds[1:], strict=True):
+        parts = [x[lo * (len(x) // n) : hi * (len(x) // n)] for x in ins]
+        jobs.append(_backend._pool().submit(loop, *parts))
     return all([job.result() for job in jobs])
 
 
 def _flat(q, p=None) -> list | None:
     """The components of ``q`` (and ``p``) flattened, if they all are float arrays of one
     shape (no broadcast, no symbols)."""
+    if type(q.a) is not np.ndarray or q.a.ndim == 0:  # a 0-d one: the numpy path's floats
+        return None
     comps = (q.a, q.b, q.c, q.d) if p is None else (q.a, q.b, q.c, q.d, p.a, p.b, p.c, p.d)
-    shape = q.a.shape if type(q.a) is np.ndarray else None
-    for x in comps:
-        if type(x) is not np.ndarray or x.shape != shape or x.dtype != _F64:
+    shape = q.a.shape
+    for x in comps:  # ("is" is the quick test of float64; an unpickled one needs "!=")
+        if (type(x) is not np.ndarray or x.shape != shape
+                or x.dtype is not _F64 and x.dtype != _F64):  # fmt: skip
             return None
     return list(comps) if len(shape) == 1 else [x.reshape(-1) for x in comps]
 
@@ -132,11 +159,12 @@ def product(q, p):
         return None
     n, shape = len(ins[0]), q.a.shape
     out = np.empty((4, n))
-    if not _run(_product_loop, ins, out, n, 1):
+    rows = list(out)
+    if not _run(_product_loop, ins + rows, n):
         return None
     if len(shape) != 1:
-        out = out.reshape((4, *shape))
-    return _q.Quaternion._new(out[0], out[1], out[2], out[3], False)
+        rows = list(out.reshape((4, *shape)))
+    return _q.Quaternion._new(*rows, False)
 
 
 def to_matrix(q) -> np.ndarray | None:
@@ -145,20 +173,18 @@ def to_matrix(q) -> np.ndarray | None:
     if ins is None:
         return None
     n = len(ins[0])
-    out = np.empty((n, 3, 3))
-    return out.reshape((*q.a.shape, 3, 3)) if _run(_matrix_loop, ins, out, n, 0) else None
+    out = np.empty(9 * n)
+    return out.reshape((*q.a.shape, 3, 3)) if _run(_matrix_loop, [*ins, out], n) else None
 
 
 def rotate(q, v) -> np.ndarray | None:
     """The vectors ``v`` (a float array of shape ``(*shape, 3)``) rotated by ``q``, or
     None: the numpy path computes them (and checks ``v``; the loop refuses inf and NaN)."""
     ins = _flat(q)
-    if ins is None or type(v) is not np.ndarray or v.dtype != _F64:
+    if ins is None or type(v) is not np.ndarray or v.dtype is not _F64 and v.dtype != _F64:
         return None
-    shape = q.a.shape
-    if v.shape != (*shape, 3):
+    if v.shape != (*q.a.shape, 3):
         return None
-    n = len(ins[0])
-    out = np.empty((n, 3))
-    ok = _run(_rotate_loop, [*ins, v.reshape(n, 3)], out, n, 0)
+    out = np.empty(v.size)
+    ok = _run(_rotate_loop, [*ins, v.reshape(-1), out], len(ins[0]))
     return out.reshape(v.shape) if ok else None

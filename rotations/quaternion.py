@@ -214,7 +214,10 @@ class Quaternion:
     def __getitem__(self, index) -> Quaternion:
         if self.symbolic or self.shape == ():
             raise TypeError("only a batch of quaternions can be indexed")
-        return self._like(self.a[index], self.b[index], self.c[index], self.d[index])
+        a, b, c, d = self.a[index], self.b[index], self.c[index], self.d[index]
+        if np.ndim(a) == 0:  # one quaternion: Python floats, as the constructor makes them
+            return Quaternion._new(float(a), float(b), float(c), float(d), False)
+        return Quaternion._new(a, b, c, d, False)
 
     def __len__(self) -> int:
         if self.shape == ():

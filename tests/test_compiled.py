@@ -3,6 +3,7 @@ the same bits where they apply, and where they do not the numpy path, with the s
 result or the same error."""
 
 import os
+import pickle
 import subprocess
 import sys
 
@@ -67,13 +68,20 @@ def test_random_batches_give_the_same_bits(op, shape):
 
 
 @pytest.mark.parametrize("op", OPS)
-def test_a_batch_shared_among_threads(op, monkeypatch):
-    """Longer than two blocks: split among two worker threads, whatever the machine has."""
-    monkeypatch.setattr(backend, "THREADS", 2)
-    n = 2 * backend.BLOCK * 2 + 3
+@pytest.mark.parametrize("threads", [2, 3, 4])
+@pytest.mark.parametrize("hard", [None, "tiny q", "zero q"])
+def test_a_batch_shared_among_threads(op, threads, hard, monkeypatch):
+    """Long enough for up to four worker threads, whatever the machine has; a hard row
+    first, last, and at the bounds of the threads' parts."""
+    monkeypatch.setattr(backend, "THREADS", threads)
+    n = 4 * 2 * backend.BLOCK + 5
     rng = np.random.default_rng(SEED)
-    q, p = batch(rng.normal(size=(n, 4))), batch(rng.normal(size=(n, 4)))
-    assert_same(op, q, p, rng.normal(size=(n, 3)))
+    q = rng.normal(size=(n, 4))
+    if hard is not None:
+        for k in [0, n // 4, n // 3, n // 2, n // 2 - 1, 3 * n // 4, n - 1]:
+            q[k] = [1e-200, 0.0, 3e-201, 0.0] if hard == "tiny q" else 0.0
+    p = batch(rng.normal(size=(n, 4)))
+    assert_same(op, batch(q), p, rng.normal(size=(n, 3)))
 
 
 @pytest.mark.parametrize("op", OPS)
@@ -126,6 +134,22 @@ def test_hard_input_gives_what_the_numpy_path_gives(op, case):
     q[4], v[4] = HARD[case]
     p = q[::-1]  # row 4 meets itself: q₄ q₄ overflows for the huge components
     assert_same(op, batch(q), batch(p), v)
+
+
+def test_single_quaternions_and_unpickled_arrays():
+    """One quaternion (indexed out of a batch) stays on the numpy path, with Python floats;
+    float64 arrays that come back from pickle (another dtype object) are compiled."""
+    b = batch([[0.5, 0.5, -0.5, 0.5], [1.0, 2.0, 3.0, 4.0]])
+    for q in (b[0], b[0, ...]):
+        assert type(q.a) is float and _compiled.product(q, q) is None
+        for op in OPS:
+            assert_same(op, q, b[1], np.array([1.0, 2.0, 3.0]))
+    x = pickle.loads(pickle.dumps(np.random.default_rng(SEED).normal(size=(6, 4))))
+    q = Quaternion.from_array(x)
+    assert _compiled.product(q, q) is not None and _compiled.to_matrix(q) is not None
+    assert _compiled.rotate(q, pickle.loads(pickle.dumps(x[:, :3]))) is not None
+    for op in OPS:
+        assert_same(op, q, q, x[:, 1:])
 
 
 def test_broadcasts_and_strided_components():

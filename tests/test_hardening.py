@@ -396,6 +396,19 @@ def test_the_callers_error_state_does_not_reach_the_kernels(monkeypatch, mode, n
     assert calls == []
 
 
+def test_a_quaternion_indexed_out_of_a_batch_is_one_of_python_floats():
+    """q[0] and q[0, ...] are single quaternions as the constructor makes them (Python
+    floats), so that the caller's error state does not reach their kernels either."""
+    b = Quaternion.from_array([[1.0, 1e-170, 0.0, 0.0], [5e-324, 0.0, 1.0, 0.0]])
+    for q in (b[0], b[0, ...], b[1], b[-1, ...]):
+        assert all(type(x) is float for x in q.components()) and q.shape == ()
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            with np.errstate(all="raise"):
+                q.to_matrix(), q.rotate([1.0, 2.0, 3.0]), q.to_axis_angle(), q * q, q.log()
+    assert b[0] == Quaternion(1.0, 1e-170, 0.0, 0.0)
+
+
 @pytest.mark.parametrize("where", [0, 2 * 32768 + 5, -1])  # first, a middle and last block
 def test_an_overflow_in_any_block_of_a_threaded_batch_is_seen(monkeypatch, where):
     monkeypatch.setattr(_backend, "THREADS", 2)  # blocks in flight on two threads, any cores

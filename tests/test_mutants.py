@@ -84,7 +84,10 @@ class Mutant:
 def kernel_modules() -> list:
     """Every module of the library (not the catalogue, not the figures)."""
     names = [m.name for m in pkgutil.iter_modules(rotations.__path__) if not m.ispkg]
-    return [importlib.import_module(f"rotations.{n}") for n in sorted(names) if n != "plot"]
+    # _compiled holds no formula: its loops compile the kernels of the other modules (the
+    # compiled form of _scaled there is checked against numpy by tests/test_compiled.py)
+    skip = {"plot", "_compiled"}
+    return [importlib.import_module(f"rotations.{n}") for n in sorted(names) if n not in skip]
 
 
 def kernels() -> list[Kernel]:
