@@ -666,6 +666,16 @@ def targets(main_ops, get, sizes) -> list[str]:
             check(f"N = 10{how}: ≤ 5 × the fastest peer", 10, key, 5.0)
         if big >= 10**6 and how:
             check(f"N = {big:,}{how}: ≤ 1.0 × the fastest peer", big, key, 1.0)
+            rows = [(o, get.get((o, big))) for o in ("product", "quaternion → matrix",
+                                                     "rotate vectors")]  # fmt: skip
+            multiple = {o: r["ours_compiled_s"] / r["floor_s"] for o, r in rows
+                        if r and "floor_s" in r and "ours_compiled_s" in r}  # fmt: skip
+            if multiple:
+                bad = [f"{o} {m:.1f}" for o, m in multiple.items() if m > 4]
+                out.append(
+                    "| product, quaternion → matrix, rotate within 4 × the memory floor"
+                    f"{how} | {'yes' if not bad else 'no'} | {', '.join(bad) or '–'} |"
+                )
     if 1 in sizes:
         check("N = 1: ≤ 1.0 × the fastest pure-Python/NumPy peer", 1, "ratio_fastest_plain", 1.0)
         r = get.get(("product", 1))
@@ -785,17 +795,19 @@ def summary(ops, rows, meta) -> str:
         "The floor is a plain `np.add` moving as many bytes as the operation reads and writes; "
         "peak is the memory rotations allocates (tracemalloc) over the size of its output.",
         "",
-        "| operation | floor ms | rotations / floor | 1 thread / floor | peak / output |",
-        "|---|---|---|---|---|",
+        "| operation | floor ms | rotations / floor | 1 thread / floor | compiled / floor "
+        "| peak / output |",
+        "|---|---|---|---|---|---|",
     ]
     for o in ops:
         r = get.get((o.name, big))
         if r is None or "floor_s" not in r:
             continue
         mem = r.get("ours_peak_bytes")
+        comp = f"{r['ours_compiled_s'] / r['floor_s']:.1f}" if "ours_compiled_s" in r else "–"
         lines.append(
             f"| {o.name} | {r['floor_s'] * 1e3:.2f} | {r['floor_multiple']:.1f} | "
-            f"{r['floor_multiple_1thread']:.1f} | " + _peak(mem, r["output_bytes"]) + " |"
+            f"{r['floor_multiple_1thread']:.1f} | {comp} | " + _peak(mem, r["output_bytes"]) + " |"
         )
     other = [o for o in ops if o not in main_ops]
     if other:

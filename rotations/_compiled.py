@@ -66,7 +66,9 @@ def _plain(x) -> bool:
 
 
 @numba.njit(nogil=True)
-def _product_loop(a1, b1, c1, d1, a2, b2, c2, d2, o0, o1, o2, o3) -> bool:
+def _product_loop(a1, b1, c1, d1, a2, b2, c2, d2, out) -> bool:
+    """``out``: the products' components, one row each (rows of a C array are flat)."""
+    o0, o1, o2, o3 = out[0], out[1], out[2], out[3]
     ok = True
     for i in range(len(o0)):
         r = _hamilton(None, a1[i], b1[i], c1[i], d1[i], a2[i], b2[i], c2[i], d2[i])
@@ -123,30 +125,49 @@ _CHUNK = 4096  # a loop over slices (a loop over start:stop of the whole arrays 
 
 def _run(loop, ins: list, n: int) -> bool:
     """``loop(*ins)``, shared among the worker threads for a long batch (the loops release
-    the GIL); an input (or output) of k n entries holds k per item."""
+    the GIL); a flat input (or output) of k n entries holds k per item, a 2-d one (the
+    rows of the product) one per column."""
     workers = min(_backend.THREADS, n // (2 * _backend.BLOCK))
     if workers <= 1:
         return loop(*ins)
     bounds = np.linspace(0, n, workers + 1).astype(int).tolist()
     jobs = []
     for lo, hi in zip(bounds[:-1], bounds[1:], strict=True):
-        parts = [x[lo * (len(x) // n) : hi * (len(x) // n)] for x in ins]
+        parts = [x[:, lo:hi] if x.ndim == 2 else x[lo * (len(x) // n) : hi * (len(x) // n)]
+                 for x in ins]  # fmt: skip
         jobs.append(_backend._pool().submit(loop, *parts))
     return all([job.result() for job in jobs])
 
 
 def _flat(q, p=None) -> list | None:
     """The components of ``q`` (and ``p``) flattened, if they all are float arrays of one
-    shape (no broadcast, no symbols)."""
-    if type(q.a) is not np.ndarray or q.a.ndim == 0:  # a 0-d one: the numpy path's floats
+    shape (no broadcast, no symbols, not 0-d: a single quaternion is the numpy path's)."""
+    comps = _arrays(q)
+    if comps is not None and p is not None:
+        more = _arrays(p)
+        comps = None if more is None or more[0].shape != comps[0].shape else comps + more
+    if comps is None or comps[0].ndim == 1:
+        return comps
+    return [x.reshape(-1) for x in comps]
+
+
+def _arrays(q) -> list | None:
+    """``[a, b, c, d]`` if they are float64 arrays of one shape, not 0-d."""
+    a, b, c, d = q.a, q.b, q.c, q.d
+    # chained tests: fewer steps than a loop over the components ("is" is the quick test
+    # of float64; an unpickled float64 array has another dtype object, and needs "==")
+    if not (type(a) is type(b) is type(c) is type(d) is np.ndarray):
         return None
-    comps = (q.a, q.b, q.c, q.d) if p is None else (q.a, q.b, q.c, q.d, p.a, p.b, p.c, p.d)
-    shape = q.a.shape
-    for x in comps:  # ("is" is the quick test of float64; an unpickled one needs "!=")
-        if (type(x) is not np.ndarray or x.shape != shape
-                or x.dtype is not _F64 and x.dtype != _F64):  # fmt: skip
-            return None
-    return list(comps) if len(shape) == 1 else [x.reshape(-1) for x in comps]
+    shape = a.shape
+    if not (shape and shape == b.shape == c.shape == d.shape):
+        return None
+    if not (a.dtype is b.dtype is c.dtype is d.dtype is _F64 or _all_f64(a, b, c, d)):
+        return None
+    return [a, b, c, d]
+
+
+def _all_f64(*x) -> bool:
+    return all(v.dtype == _F64 for v in x)
 
 
 _F64 = np.dtype(float)
@@ -159,12 +180,11 @@ def product(q, p):
         return None
     n, shape = len(ins[0]), q.a.shape
     out = np.empty((4, n))
-    rows = list(out)
-    if not _run(_product_loop, ins + rows, n):
+    if not _run(_product_loop, [*ins, out], n):
         return None
     if len(shape) != 1:
-        rows = list(out.reshape((4, *shape)))
-    return _q.Quaternion._new(*rows, False)
+        out = out.reshape((4, *shape))
+    return _q.Quaternion._new(*out, False)
 
 
 def to_matrix(q) -> np.ndarray | None:
@@ -181,7 +201,7 @@ def rotate(q, v) -> np.ndarray | None:
     """The vectors ``v`` (a float array of shape ``(*shape, 3)``) rotated by ``q``, or
     None: the numpy path computes them (and checks ``v``; the loop refuses inf and NaN)."""
     ins = _flat(q)
-    if ins is None or type(v) is not np.ndarray or v.dtype is not _F64 and v.dtype != _F64:
+    if ins is None or type(v) is not np.ndarray or v.dtype is not _F64 and not _all_f64(v):
         return None
     if v.shape != (*q.a.shape, 3):
         return None
