@@ -15,8 +15,8 @@ and NaN for |x|² out of range, which the loop reports. Anything else (a broadca
 huge or tiny quaternion, an overflow) makes a loop report failure, and the numpy path
 computes it, or refuses it, exactly as without the extra.
 
-The loops are compiled in each process at their first call (about half a second each), not
-cached on disk: numba's cache would not see a change in the kernels of ``quaternion.py``
+The loops are compiled in each process at their first call (up to about a second each),
+not cached on disk: numba's cache would not see a change in the kernels of ``quaternion.py``
 that it compiled into them.
 """
 
