@@ -54,7 +54,9 @@ except ImportError:
 
 HERE = Path(__file__).resolve().parent
 
-OURS, OURS_1, OURS_C = "rotations", "rotations (1 thread)", "rotations (compiled)"
+OURS, OURS_1 = "rotations", "rotations (1 thread)"
+OURS_C, OURS_C1 = "rotations (compiled)", "rotations (compiled, 1 thread)"
+OURS_ALL = (OURS, OURS_1, OURS_C, OURS_C1)
 FLOOR = "memory floor"
 # (import name, distribution name); the distribution gives the version
 PEERS = {
@@ -172,7 +174,7 @@ def _quat_of(q: Quaternion) -> np.ndarray:
 def _ours(prepare, call, common=np.asarray, compiled=False) -> list[Case]:
     cases = [Case(OURS, prepare, call, common), Case(OURS_1, prepare, call, common)]
     if compiled and _compiled is not None:
-        cases.append(Case(OURS_C, prepare, call, common))
+        cases += [Case(OURS_C, prepare, call, common), Case(OURS_C1, prepare, call, common)]
     return cases
 
 
@@ -499,14 +501,15 @@ def measure(ops: list[Operation], n: int, rounds: int, target: float, floor: boo
             if not (c.single if n == 1 else c.batch):
                 continue
             x = c.prepare(base)
-            qmod._fast = _compiled if c.lib == OURS_C else None
+            compiled = c.lib in (OURS_C, OURS_C1)
+            qmod._fast = _compiled if compiled else None
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 out = c.call(x)  # also compiles numba code before timing
             qmod._fast = None
             if c.lib == OURS:
                 ref = c.common(out)
-            elif c.lib != OURS_1 and o.compare is not None:
+            elif c.lib not in (OURS_1, OURS_C1) and o.compare is not None:
                 err = difference(o.compare, c.common(out), ref)
                 checks[(o.name, c.lib)] = err
                 if not err <= 1e-8:
@@ -515,8 +518,8 @@ def measure(ops: list[Operation], n: int, rounds: int, target: float, floor: boo
                         "two do not compute the same thing"
                     )
                     continue
-            threads = 1 if c.lib == OURS_1 else DEFAULT_THREADS
-            timed.append(Timed(o.name, c.lib, c.call, x, threads, c.lib == OURS_C))
+            threads = 1 if c.lib in (OURS_1, OURS_C1) else DEFAULT_THREADS
+            timed.append(Timed(o.name, c.lib, c.call, x, threads, compiled))
         if floor and o.floats_moved:
             length = o.floats_moved * n // 3  # np.add reads two arrays and writes one
             a, b, out = np.ones(length), np.ones(length), np.empty(length)
@@ -572,7 +575,7 @@ def rows_of(ops, results, sizes) -> list[dict]:
             times = results[n]["times"]
             ours = times[(o.name, OURS)]
             peers = {lib: t for (name, lib), t in times.items()
-                     if name == o.name and lib not in (OURS, OURS_1, OURS_C, FLOOR)}  # fmt: skip
+                     if name == o.name and lib not in (*OURS_ALL, FLOOR)}  # fmt: skip
             row = {"operation": o.name, "n": n, "ours_s": ours,
                    "ours_1thread_s": times[(o.name, OURS_1)]}  # fmt: skip
             if "scipy" in peers:  # the keys the why-quaternions chapter reads
@@ -605,6 +608,8 @@ def rows_of(ops, results, sizes) -> list[dict]:
                 fastest = min(peers_cpu, key=peers_cpu.get)
                 row["fastest_peer_cpu"] = fastest
                 row["ratio_fastest_1thread_cpu"] = cpu[OURS_1] / peers_cpu[fastest]
+                if OURS_C1 in cpu:
+                    row["ratio_fastest_compiled_1thread_cpu"] = cpu[OURS_C1] / peers_cpu[fastest]
             row["checked_against"] = sorted(lib for (name, lib) in results[n]["checks"]
                                             if name == o.name)  # fmt: skip
             rows.append(row)
@@ -666,6 +671,8 @@ def targets(main_ops, get, sizes) -> list[str]:
             check(f"N = 10{how}: ≤ 5 × the fastest peer", 10, key, 5.0)
         if big >= 10**6 and how:
             check(f"N = {big:,}{how}: ≤ 1.0 × the fastest peer", big, key, 1.0)
+            check(f"N = {big:,}, one thread{how}: ≤ 1.3 × (processor time)", big,
+                  "ratio_fastest_compiled_1thread_cpu", 1.3)  # fmt: skip
             rows = [(o, get.get((o, big))) for o in ("product", "quaternion → matrix",
                                                      "rotate vectors")]  # fmt: skip
             multiple = {o: r["ours_compiled_s"] / r["floor_s"] for o, r in rows
