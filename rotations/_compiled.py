@@ -7,17 +7,22 @@ stay the default and the reference; the tests run both and require the same bits
 What is compiled is the kernels themselves, ``_hamilton``, ``_matrix_entries`` and
 ``_rotated`` (the ones the catalogue proves), called element by element in a loop instead
 of once per block on arrays; so a product, a matrix or a rotated vector costs no numpy
-calls. Only their common case is compiled: batches of one shape, |q|² within the range
-that needs no rescaling, and for a rotation components and vector entries that are 0 or
-within [2⁻¹²⁰, 2¹²⁰] in size, where no product in the kernel under- or overflows (the
-numpy path would otherwise rescale). In compiled code ``_scaled`` is that case alone: f = 1,
-and NaN for |x|² out of range, which the loop reports. Anything else (a broadcast, a zero,
-huge or tiny quaternion, an overflow) makes a loop report failure, and the numpy path
-computes it, or refuses it, exactly as without the extra.
+calls. Only their common case is compiled: batches of one shape; for the product, finite
+results; for a matrix, |q|² within the range that needs no rescaling; for a rotation that
+too, and components and vector entries that are 0 or within [2⁻¹²⁰, 2¹²⁰] in size, where
+no product in the kernel under- or overflows (the numpy path would otherwise rescale). In
+compiled code ``_scaled`` is the in-range case alone: f = 1, and NaN for |x|² out of
+range, which the loop reports. Anything else (a broadcast, a zero, huge or tiny quaternion
+where a matrix or rotation needs rescaling, an overflow) makes a loop report failure, and
+the numpy path computes it, or refuses it, exactly as without the extra. The values are
+the same to the bit; the memory layout of a result is not promised (the components of a
+product are the rows of one C array here, while the numpy path's layout varies with the
+batch size).
 
 The loops are compiled in each process at their first call (up to about a second each),
-not cached on disk: numba's cache would not see a change in the kernels of ``quaternion.py``
-that it compiled into them.
+and again at the first call with another kind of array (strided, read-only, a batch's part
+on a thread); not cached on disk: numba's cache would not see a change in the kernels of
+``quaternion.py`` that it compiled into them.
 """
 
 from __future__ import annotations

@@ -588,8 +588,8 @@ class Quaternion:
         f = _power_of_two_scale(np.max(np.abs(x), axis=-1, keepdims=True))
         comps = self.components()
         g = _power_of_two_scale(NP.maxabs(*comps))
-        q = Quaternion._new(*(c * g for c in comps), False)
-        with kernel_errors(invalid=True):
+        with kernel_errors(invalid=True):  # the scaling too: a tiny c g underflows, harmlessly
+            q = Quaternion._new(*(c * g for c in comps), False)
             out = q._rotate(x * f, over="ignore", under="ignore")[0] / f
         if not np.isfinite(out).all():
             raise ValueError("the rotated vectors overflow the floating-point range")

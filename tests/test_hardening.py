@@ -396,6 +396,21 @@ def test_the_callers_error_state_does_not_reach_the_kernels(monkeypatch, mode, n
     assert calls == []
 
 
+def test_the_rescaling_of_rotate_runs_in_the_kernels_error_state():
+    """rotate's second try scales q by a power of two: a tiny component then underflows,
+    harmlessly, whatever np.errstate the caller set."""
+    batch, single = (
+        Quaternion.from_array([[1e200, 1e-300, 0.0, 0.0]] * 2),
+        Quaternion(1e200, 1e-300, 0, 0),
+    )
+    want = batch.rotate(np.ones((2, 3)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with np.errstate(all="raise"):
+            assert np.array_equal(batch.rotate(np.ones((2, 3))), want)
+            assert np.array_equal(single.rotate([1.0, 1.0, 1.0]), want[0])
+
+
 def test_a_quaternion_indexed_out_of_a_batch_is_one_of_python_floats():
     """q[0] and q[0, ...] are single quaternions as the constructor makes them (Python
     floats), so that the caller's error state does not reach their kernels either."""
