@@ -214,7 +214,7 @@ def scipy_align(a, b, w=None):
 
 
 def test_align_vectors_matches_scipy(rng):
-    for n in (2, 3, 10, 200):
+    for n in (2, 3, 10, 200, 2 * BLOCK + 7):  # the last over several blocks
         truth = Rotation.from_quat(random_unit_quaternions(rng, 1), scalar_first=True)[0]
         b = rng.normal(size=(n, 3))
         a = truth.apply(b) + 0.05 * rng.normal(size=(n, 3))
@@ -227,21 +227,15 @@ def test_align_vectors_matches_scipy(rng):
             assert q.a >= 0
 
 
-def test_align_vectors_over_several_blocks(rng):
-    """Batches longer than a block are summed block by block: the same answer as scipy,
-    and each block's residuals at their own scale (1e-3, 1, 1e3) all count in the root."""
+def test_align_vectors_over_blocks_of_different_scales(rng):
+    """Batches longer than a block are summed block by block: each block's residuals, at
+    their own scale (1e-3, 1, 1e3), all count in the root."""
     n = 2 * BLOCK + 7
     truth = Rotation.from_quat(random_unit_quaternions(rng, 1), scalar_first=True)[0]
-    b = rng.normal(size=(n, 3))
-    a = truth.apply(b) + 0.05 * rng.normal(size=(n, 3))
-    w = rng.uniform(0.1, 2, n)
-    for weights in (None, w):
-        q, rssd = rot.align_vectors(a, b, weights)
-        ref_q, ref_rssd = scipy_align(a, b, weights)
-        assert same_up_to_sign(q.to_array(), ref_q, atol=1e-12)
-        assert math.isclose(rssd, ref_rssd, rel_tol=1e-9)
     scale = np.repeat([1e-3, 1.0, 1e3], [BLOCK, BLOCK, 7])[:, None]
-    a, b = a * scale, b * scale
+    b = rng.normal(size=(n, 3)) * scale
+    a = truth.apply(b) + 0.05 * rng.normal(size=(n, 3)) * scale
+    w = rng.uniform(0.1, 2, n)
     for weights in (None, w):
         q, rssd = rot.align_vectors(a, b, weights)
         r = a - q.rotate(b)
