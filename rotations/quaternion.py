@@ -544,14 +544,14 @@ class Quaternion:
                [ 1.,  0.,  0.],
                [ 0.,  0.,  1.]])
         """
-        if _fast is not None:  # the compiled loop, where it applies (else None)
-            out = _fast.to_matrix(self)
-            if out is not None:
-                return out
         if self.symbolic:
             return assemble(_rows(_matrix_entries(SP, *self.components())), True)
         if type(self.a) is float or self.shape == ():  # a single one: Python floats
             return np.array(_matrix_entries(PY, *self.components())).reshape(3, 3)
+        if _fast is not None:  # the compiled loop, where it applies (else None)
+            out = _fast.to_matrix(self)
+            if out is not None:
+                return out
         shape = self.shape
         comps = [flat(x, shape) for x in self.components()]
         # entries of at most 3 in size cannot overflow once |q|² is in range (see normalized)
@@ -598,15 +598,15 @@ class Quaternion:
     def _rotate(self, v, over: str = "raise", under: str = "raise") -> tuple:
         """The rotated vectors and whether they are right as they are: no product in the
         kernel under- or overflowed (symbols: always). Else ``(None, False)`` for a batch."""
-        if _fast is not None:  # the compiled loop, where it applies (else None)
-            out = _fast.rotate(self, v)
-            if out is not None:
-                return out, True
         if type(self.a) is float:
             x = finite_floats(v, 3)
             if x is not None:  # one rotation of one vector: Python floats
                 r = _rotated(PY, *self.components(), *x)
                 return np.array(r), _plain(*self.components(), r)
+        elif _fast is not None:  # the compiled loop, where it applies (else None)
+            out = _fast.rotate(self, v)
+            if out is not None:
+                return out, True
         if self.symbolic or is_symbolic(v):
             x = [sympy().sympify(e) for e in v]
             if len(x) != 3:
