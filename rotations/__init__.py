@@ -16,14 +16,14 @@ The companion library of the book *Rotations*. One set of conventions holds ever
 Numeric functions take single values or batches (arrays whose last axes hold the vector,
 quaternion or matrix). Large batches are computed block by block, by default on as many
 threads as there are cores, up to four; the environment variable ``ROTATIONS_THREADS`` sets
-the number (``ROTATIONS_THREADS=1``: one). Components of any finite
-magnitude are taken: where their squares would leave the floats, they are rescaled by a
-power of two first; a result beyond the floats is refused with a ValueError. The formulas
-run in a floating-point error state of their own, the same on every thread: the caller's
-``np.errstate`` does not reach them (an underflow there is harmless, an overflow is
-rescaled or refused). A few steps outside them follow the caller's state: the eigenvalue
-problems of ``mean`` and ``align_vectors``, the sums of ``align_vectors``, and the
-determinant and SVD of ``nearest_rotation``.
+the number (``ROTATIONS_THREADS=1``: one). Components of any finite magnitude are taken:
+where their squares would leave the floats, they are rescaled by a power of two first; a
+result beyond the floats is refused with a ValueError. The formulas run in a floating-point
+error state of their own, the same on every thread: the caller's ``np.errstate`` does not
+reach them (an underflow there is harmless, an overflow is rescaled or refused). A few steps
+outside them follow the caller's state: the eigenvalue problems of ``mean`` and
+``align_vectors``, the sums of ``align_vectors``, and the determinant and SVD of
+``nearest_rotation``.
 
 numpy is the default and the reference. The optional extra ``compiled``
 (``pip install rotations[compiled]``, which brings numba) compiles the very kernels of the
