@@ -189,6 +189,13 @@ def test_switched_on_and_checked_at_import():
     assert off.returncode == 0 and off.stdout.strip() == "None"
     bad = run("import rotations", ROTATIONS_COMPILED="yes")
     assert bad.returncode != 0 and "ROTATIONS_COMPILED must be 0 or 1, got 'yes'" in bad.stderr
+    no_numba = run("import sys; sys.modules['numba'] = None; import rotations",
+                   ROTATIONS_COMPILED="1")  # fmt: skip
+    assert no_numba.returncode != 0
+    assert "ROTATIONS_COMPILED=1 needs numba (pip install 'rotations[compiled]')" in no_numba.stderr
+    without = run("import sys; sys.modules['numba'] = None; import rotations; print('ok')",
+                  ROTATIONS_COMPILED="0")  # fmt: skip
+    assert without.returncode == 0 and without.stdout.strip() == "ok"  # numba is optional
 
 
 def test_the_same_tests_pass_compiled():
