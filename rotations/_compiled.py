@@ -1,8 +1,9 @@
 """Compiled loops over the library's own kernels (the optional extra ``compiled``: numba).
 
 Off by default: ``ROTATIONS_COMPILED=1`` in the environment, when rotations is imported,
-turns it on (it then needs numba, ``pip install rotations[compiled]``). The numpy kernels
-stay the default and the reference; the tests run both and require the same bits.
+turns it on (it then needs numba: ``pip install -e ".[compiled]"`` in the repository). The
+numpy kernels stay the default and the reference; the tests run both and require the same
+bits.
 
 What is compiled is the kernels themselves, ``_hamilton``, ``_matrix_entries`` and
 ``_rotated`` (the ones the catalogue proves), called element by element in a loop instead
@@ -12,16 +13,17 @@ results; for a matrix, |q|² within the range that needs no rescaling; for a rot
 too, and components and vector entries that are 0 or within [2⁻¹²⁰, 2¹²⁰] in size, where
 no product in the kernel under- or overflows (the numpy path would otherwise rescale). In
 compiled code ``_scaled`` is the in-range case alone: f = 1, and NaN for |x|² out of
-range, which the loop reports. Anything else (a broadcast, a zero, huge or tiny quaternion
-where a matrix or rotation needs rescaling, an overflow) makes a loop report failure, and
-the numpy path computes it, or refuses it, exactly as without the extra. The values are
+range, which the loop reports. Anything else is left to the numpy path, which computes it,
+or refuses it, exactly as without the extra: a broadcast, a list or another dtype (turned
+away before any loop runs), or a zero, huge or tiny quaternion, a vector entry outside the
+range, an overflow (the loop reports failure). The values are
 the same to the bit; the memory layout of a result is not promised (the components of a
 product are the rows of one C array here, while the numpy path's layout varies with the
 batch size).
 
-The loops are compiled in each process at their first call (up to about a second each),
-and again at the first call with another kind of array (strided, read-only, a batch's part
-on a thread); not cached on disk: numba's cache would not see a change in the kernels of
+The loops are compiled in each process at their first call (0.3 to 1.6 s each, measured by
+``benchmarks/run.py``), and again at the first call with another kind of array (strided or
+read-only); not cached on disk: numba's cache would not see a change in the kernels of
 ``quaternion.py`` that it compiled into them.
 """
 
@@ -71,9 +73,7 @@ def _plain(x) -> bool:
 
 
 @numba.njit(nogil=True)
-def _product_loop(a1, b1, c1, d1, a2, b2, c2, d2, out) -> bool:
-    """``out``: the products' components, one row each (rows of a C array are flat)."""
-    o0, o1, o2, o3 = out[0], out[1], out[2], out[3]
+def _product_loop(a1, b1, c1, d1, a2, b2, c2, d2, o0, o1, o2, o3) -> bool:
     ok = True
     for i in range(len(o0)):
         r = _hamilton(None, a1[i], b1[i], c1[i], d1[i], a2[i], b2[i], c2[i], d2[i])
@@ -130,16 +130,15 @@ _CHUNK = 4096  # a loop over slices (a loop over start:stop of the whole arrays 
 
 def _run(loop, ins: list, n: int) -> bool:
     """``loop(*ins)``, shared among the worker threads for a long batch (the loops release
-    the GIL); a flat input (or output) of k n entries holds k per item, a 2-d one (the
-    rows of the product) one per column."""
+    the GIL); an input (or output) of k n entries holds k per item. The parts are flat
+    slices, as the whole: no other kind of array to compile the loop for."""
     workers = min(_backend.THREADS, n // (2 * _backend.BLOCK))
     if workers <= 1:
         return loop(*ins)
     bounds = np.linspace(0, n, workers + 1).astype(int).tolist()
     jobs = []
     for lo, hi in zip(bounds[:-1], bounds[1:], strict=True):
-        parts = [x[:, lo:hi] if x.ndim == 2 else x[lo * (len(x) // n) : hi * (len(x) // n)]
-                 for x in ins]  # fmt: skip
+        parts = [x[lo * (len(x) // n) : hi * (len(x) // n)] for x in ins]
         jobs.append(_backend._pool().submit(loop, *parts))
     return all([job.result() for job in jobs])
 
@@ -185,11 +184,12 @@ def product(q, p):
         return None
     n, shape = len(ins[0]), q.a.shape
     out = np.empty((4, n))
-    if not _run(_product_loop, [*ins, out], n):
+    rows = list(out)  # flat (the rows of a C array), whole or sliced
+    if not _run(_product_loop, ins + rows, n):
         return None
     if len(shape) != 1:
-        out = out.reshape((4, *shape))
-    return _q.Quaternion._new(*out, False)
+        rows = list(out.reshape((4, *shape)))
+    return _q.Quaternion._new(*rows, False)
 
 
 def to_matrix(q) -> np.ndarray | None:

@@ -1209,5 +1209,6 @@ if COMPILED:
         from . import _compiled as _fast  # noqa: E402 - it compiles the kernels defined above
     except ImportError as exc:
         raise ImportError(
-            "ROTATIONS_COMPILED=1 needs numba (pip install 'rotations[compiled]')"
+            "ROTATIONS_COMPILED=1 needs numba (pip install numba; in the repository, "
+            "pip install -e '.[compiled]')"
         ) from exc

@@ -192,7 +192,7 @@ def test_switched_on_and_checked_at_import():
     no_numba = run("import sys; sys.modules['numba'] = None; import rotations",
                    ROTATIONS_COMPILED="1")  # fmt: skip
     assert no_numba.returncode != 0
-    assert "ROTATIONS_COMPILED=1 needs numba (pip install 'rotations[compiled]')" in no_numba.stderr
+    assert "ROTATIONS_COMPILED=1 needs numba (pip install numba;" in no_numba.stderr
     without = run("import sys; sys.modules['numba'] = None; import rotations; print('ok')",
                   ROTATIONS_COMPILED="0")  # fmt: skip
     assert without.returncode == 0 and without.stdout.strip() == "ok"  # numba is optional
