@@ -260,7 +260,8 @@ def interpolate(
         raise ValueError(f"t must lie in [{T[0]}, {T[-1]}], the times of the first and last keys")
     n = len(T)
     i = np.clip(np.searchsorted(T, tt, side="right") - 1, 0, n - 2)
-    h = (tt - T[i]) / (T[i + 1] - T[i])
+    with kernel_errors():  # a time step that underflows is harmless, as in the kernels
+        h = (tt - T[i]) / (T[i + 1] - T[i])
     if method == "slerp":
         comps = [*K[:, i], *K[:, i + 1], h]
         return Quaternion._new(*run(_geodesic, comps, tt.shape, 4), False)

@@ -187,8 +187,8 @@ def mean(q: Quaternion, weights: ArrayLike | None = None) -> Quaternion:
     r"""The weighted mean rotation, by Markley's eigenvector method.
 
     The mean minimises :math:`\sum_i w_i \|R(\bar q) - R(q_i)\|_F^2
-    = 8 \sum_i w_i \bigl(1 - (\bar q \cdot q_i)^2\bigr)`, so :math:`\bar q` is the unit
-    eigenvector of the largest eigenvalue of
+    = 8 \sum_i w_i \bigl(1 - (\bar q \cdot q_i)^2 / |q_i|^2\bigr)` over unit
+    :math:`\bar q`, so :math:`\bar q` is the unit eigenvector of the largest eigenvalue of
 
     .. math:: M = \sum_i w_i\, q_i q_i^\mathsf{T} / |q_i|^2
 

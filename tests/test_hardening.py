@@ -391,6 +391,8 @@ def test_the_callers_error_state_does_not_reach_the_kernels(monkeypatch, mode, n
                 rot.mean(q), tiny * tiny, q**0.5, rot.slerp(q, tiny, 0.3)
                 q * 1e-200, q / 1e200, q.dot(q), q.norm_squared(), q + tiny, q - tiny
                 rot.integrate_angular_velocity(Quaternion(), np.array([[1e-300, 0, 0]]), 1e-20)
+                rot.interpolate([0.0, 3.0], q[:2], 5e-324)  # a time step that underflows
+                rot.interpolate([0.0, 3.0, 4.0], q[:3], [5e-324, 3.5], "squad")
     finally:
         np.seterrcall(calls_before)
     assert calls == []
