@@ -98,6 +98,44 @@ if MODULES["pyquaternion"] is not None:
     PyQ = MODULES["pyquaternion"].Quaternion
 
 
+_COSTS = """
+import time
+t = time.perf_counter()
+import numpy as np
+import rotations
+from rotations import Quaternion
+out = {"import_s": time.perf_counter() - t}
+q, v = Quaternion.from_array(np.random.default_rng(0).normal(size=(5, 4))), np.ones((5, 3))
+for name, call in [("product", lambda: q * q), ("to_matrix", q.to_matrix),
+                   ("rotate", lambda: q.rotate(v))]:
+    t = time.perf_counter()
+    call()
+    out[name + "_first_call_s"] = time.perf_counter() - t
+print(repr(out))
+"""
+
+
+def compiled_costs() -> dict:
+    """Import time of rotations, and the first calls (which compile the loops), in a fresh
+    process with ``ROTATIONS_COMPILED=1`` and without (the best of three processes each)."""
+    import ast
+    import subprocess
+    import sys
+
+    costs = {}
+    for flag in ("0", "1"):
+        runs = []
+        for _ in range(3):
+            env = {**os.environ, "ROTATIONS_COMPILED": flag}
+            done = subprocess.run([sys.executable, "-c", _COSTS], capture_output=True, text=True,
+                                  env=env, check=True)  # fmt: skip
+            runs.append(ast.literal_eval(done.stdout.strip().splitlines()[-1]))
+        costs["compiled" if flag == "1" else "plain"] = {
+            k: min(r[k] for r in runs) for k in runs[0]
+        }
+    return costs
+
+
 def version(name: str) -> str:
     return importlib.metadata.version(PEERS[name][1])
 
@@ -397,7 +435,7 @@ def operations() -> list[Operation]:
         # scipy has no quaternion exp and log: the nearest operations are the rotation vectors
         ("exp (scipy: from_rotvec)", "quat", 7, lambda d: d["pure_q"].exp(), _quat_of,
          lambda d: 2 * d["pure"], Rotation.from_rotvec, sq),
-        ("log (scipy: as_rotvec)", None, 7, lambda d: d["Q"].log(), _quat_of,
+        ("log (scipy: as_rotvec)", None, 8, lambda d: d["Q"].log(), _quat_of,
          _scipy_q, lambda r: r.as_rotvec(), qa),
         # q ** t takes the angle of q in [0, 2π], scipy's power the rotation's in [0, π]
         ("power q ** 0.3", None, 8, lambda d: d["Q"] ** 0.3, _quat_of,
@@ -756,9 +794,9 @@ def summary(ops, rows, meta) -> str:
         "",
         "## At N = 1, against the pure-Python/NumPy peers",
         "",
-        "numpy-quaternion and quaternionic compute single quaternions in compiled code; the "
-        "ratio here is to the fastest of the others (scipy, rowan, pytransform3d, "
-        "transforms3d, pyquaternion).",
+        "numpy-quaternion and quaternionic compute single quaternions in compiled element-wise "
+        "kernels; the ratio here is to the fastest of the others (scipy, whose `Rotation` is "
+        "written in Cython, rowan, pytransform3d, transforms3d, pyquaternion).",
         "",
         "| operation | rotations µs | fastest plain peer | ratio | fastest compiled peer µs |",
         "|---|---|---|---|---|",
@@ -774,6 +812,25 @@ def summary(ops, rows, meta) -> str:
             + (f"{min(comp) * 1e6:.2f}" if comp else "–")
             + " |"
         )
+    costs = meta.get("compiled_costs")
+    if costs:
+        plain, comp = costs["plain"], costs["compiled"]
+        lines += [
+            "",
+            "## What the compiled extra costs",
+            "",
+            "In a fresh process, the best of three: importing numpy and rotations, and the "
+            "first call of each operation on a batch of 5 (with the extra, the call that "
+            "compiles its loop).",
+            "",
+            "| | import | first product | first quaternion → matrix | first rotate |",
+            "|---|---|---|---|---|",
+        ]
+        for name, c in (("plain numpy", plain), ("`ROTATIONS_COMPILED=1`", comp)):
+            lines.append(
+                f"| {name} | {c['import_s']:.2f} s | {c['product_first_call_s']:.2f} s | "
+                f"{c['to_matrix_first_call_s']:.2f} s | {c['rotate_first_call_s']:.2f} s |"
+            )
     lines += [
         "",
         "## One thread",
@@ -799,8 +856,10 @@ def summary(ops, rows, meta) -> str:
         "",
         f"## Memory at N = {big:,}",
         "",
-        "The floor is a plain `np.add` moving as many bytes as the operation reads and writes; "
-        "peak is the memory rotations allocates (tracemalloc) over the size of its output.",
+        "The floor is a plain `np.add` on one thread moving as many bytes as the operation "
+        "reads and writes (a loop on two threads that reads and writes each byte once can go "
+        "below it); peak is the memory rotations allocates (tracemalloc) over the size of its "
+        "output.",
         "",
         "| operation | floor ms | rotations / floor | 1 thread / floor | compiled / floor "
         "| peak / output |",
@@ -832,9 +891,10 @@ def summary(ops, rows, meta) -> str:
             lines.append(f"| {o.name} | " + " | ".join(cells) + " |")
         unchecked = [o.name for o in ops if o.compare is None]
         lines.append("")
-        lines.append("Every result was checked equal to rotations' (a quaternion up to its sign) "
-                     "before timing" + (", except " + ", ".join(unchecked) + " (not the same "
-                     "mathematical operation, or random)" if unchecked else "") + ".")  # fmt: skip
+        lines.append("Every result was checked to agree with rotations' to 1e-8 (a quaternion "
+                     "up to its sign) before timing" + (", except " + ", ".join(unchecked)
+                     + " (not the same mathematical operation, or random)"
+                     if unchecked else "") + ".")  # fmt: skip
     return "\n".join(lines)
 
 
@@ -890,6 +950,7 @@ def main() -> None:
         "load_before": " ".join(f"{x:.1f}" for x in load_before),
         "load_after": " ".join(f"{x:.1f}" for x in os.getloadavg()),
         "openblas_coretype": os.environ.get("OPENBLAS_CORETYPE", ""),
+        "compiled_costs": compiled_costs() if _compiled is not None else None,
     }
     Path(args.out).write_text(json.dumps({"meta": meta, "rows": rows}, indent=1) + "\n")
     text = summary(ops, rows, meta)

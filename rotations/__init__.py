@@ -14,24 +14,25 @@ The companion library of the book *Rotations*. One set of conventions holds ever
   and ``p * q == Q̄(q) p`` (:meth:`Quaternion.right_matrix`).
 
 Numeric functions take single values or batches (arrays whose last axes hold the vector,
-quaternion or matrix). Large batches are computed block by block, by default on as many
-threads as there are cores, up to four; the environment variable ``ROTATIONS_THREADS`` sets
-the number (``ROTATIONS_THREADS=1``: one). Components of any finite magnitude are taken:
-where their squares would leave the floats, they are rescaled by a power of two first; a
-result beyond the floats is refused with a ValueError. The formulas run in a floating-point
-error state of their own, the same on every thread: the caller's ``np.errstate`` does not
-reach them (an underflow there is harmless, an overflow is rescaled or refused). A few steps
-outside them follow the caller's state: the eigenvalue problems of ``mean`` and
-``align_vectors``, the sums of ``align_vectors``, and the determinant and SVD of
-``nearest_rotation``.
+quaternion or matrix). Batches are computed block by block, and long ones (from about
+130,000 items) shared among threads, by default as many as there are cores, up to four; the
+environment variable ``ROTATIONS_THREADS`` sets the number (``ROTATIONS_THREADS=1``: one).
+Components of any finite magnitude are taken: where their squares would leave the floats,
+they are rescaled by a power of two first; a result beyond the floats is refused with a
+ValueError. The formulas run in a floating-point error state of their own, the same on every
+thread: the caller's ``np.errstate`` does not reach them (an underflow there is harmless, an
+overflow is rescaled or refused). A few steps outside them follow the caller's state: the
+eigenvalue problems of ``mean`` and ``align_vectors``, the sums of ``align_vectors``, and
+the determinant and SVD of ``nearest_rotation``.
 
-numpy is the default and the reference. The optional extra ``compiled``
-(``pip install rotations[compiled]``, which brings numba) compiles the very kernels of the
-product, ``to_matrix`` and ``rotate`` into loops: with ``ROTATIONS_COMPILED=1`` in the
-environment when rotations is imported, batches of one shape run there, with the same
-values to the bit (the memory layout of a result, such as whether a product's components
-are rows of one array, is not promised: it already varies with the batch size), and
-anything else (a broadcast, magnitudes that need rescaling, an error) takes the numpy path.
+numpy is the default and the reference. The optional extra ``compiled`` (numba: ``pip
+install -e ".[compiled]"`` in the repository) compiles the very kernels of the product,
+``to_matrix`` and ``rotate`` into loops: with ``ROTATIONS_COMPILED=1`` in the environment
+when rotations is imported, float batches of one shape run there, with the same values to
+the bit (the memory layout of a result, such as whether a product's components are rows of
+one array, is not promised: it already varies with the batch size), and anything else (a
+broadcast, magnitudes outside the loops' range, an error: see ``rotations._compiled``) takes
+the numpy path.
 
 >>> import rotations as rot
 >>> I, J, K = rot.Quaternion(0, 1, 0, 0), rot.Quaternion(0, 0, 1, 0), rot.Quaternion(0, 0, 0, 1)
