@@ -15,15 +15,16 @@ The companion library of the book *Rotations*. One set of conventions holds ever
 
 Numeric functions take single values or batches (arrays whose last axes hold the vector,
 quaternion or matrix). Batches are computed block by block, and long ones (from about
-130,000 items) shared among threads, by default as many as there are cores, up to four; the
-environment variable ``ROTATIONS_THREADS`` sets the number (``ROTATIONS_THREADS=1``: one).
-Components of any finite magnitude are taken: where their squares would leave the floats,
-they are rescaled by a power of two first; a result beyond the floats is refused with a
-ValueError. The formulas run in a floating-point error state of their own, the same on every
-thread: the caller's ``np.errstate`` does not reach them (an underflow there is harmless, an
-overflow is rescaled or refused). A few steps outside them follow the caller's state: the
-eigenvalue problems of ``mean`` and ``align_vectors``, the sums of ``align_vectors``, and
-the determinant and SVD of ``nearest_rotation``.
+130,000 items; the reductions mean and align_vectors excepted) shared among threads, by
+default as many as there are cores, up to four; the environment variable
+``ROTATIONS_THREADS`` sets the number (``ROTATIONS_THREADS=1``: one). Components of any
+finite magnitude are taken: where their squares would leave the floats, they are rescaled by
+a power of two first; a result beyond the floats is refused with a ValueError. The formulas
+run in a floating-point error state of their own, the same on every thread: the caller's
+``np.errstate`` does not reach them (an underflow there is harmless, an overflow is rescaled
+or refused). A few steps outside them follow the caller's state: the eigenvalue problems of
+``mean`` and ``align_vectors``, the sums of ``align_vectors``, and the determinant and SVD
+of ``nearest_rotation``.
 
 numpy is the default and the reference. The optional extra ``compiled`` (numba: ``pip
 install -e ".[compiled]"`` in the repository) compiles the very kernels of the product,

@@ -150,10 +150,11 @@ def assemble(rows: list[list[Any]], symbolic: bool):
 # branches takes the branch as an optional keyword; the numeric namespaces decide it, and a
 # proof names it, so that each branch is proved under its own condition.
 
-# Items per block, so that a block's arrays and temporaries stay in the processor's L2 cache:
-# BLOCK when threads share a batch (each numpy call then runs long enough without the GIL for
-# two threads to overlap; with shorter blocks they take turns at the GIL instead), the
-# shorter SINGLE_BLOCK when one thread computes it.
+# Items per block, so that a block's arrays and temporaries are short (for the light kernels
+# they fit in the L2 cache; chosen by timing, 4096 to 65536 tried): BLOCK when threads share a
+# batch (each numpy call then runs long enough without the GIL for two threads to overlap;
+# with shorter blocks they take turns at the GIL instead), the shorter SINGLE_BLOCK when one
+# thread computes it.
 BLOCK = 32768
 SINGLE_BLOCK = 16384
 
