@@ -826,11 +826,14 @@ def summary(ops, rows, meta) -> str:
             "| | import | first product | first quaternion → matrix | first rotate |",
             "|---|---|---|---|---|",
         ]
+
+        def secs(x):
+            return f"{x:.2f} s" if x >= 0.01 else f"{x * 1e3:.2f} ms"
+
         for name, c in (("plain numpy", plain), ("`ROTATIONS_COMPILED=1`", comp)):
-            lines.append(
-                f"| {name} | {c['import_s']:.2f} s | {c['product_first_call_s']:.2f} s | "
-                f"{c['to_matrix_first_call_s']:.2f} s | {c['rotate_first_call_s']:.2f} s |"
-            )
+            keys = ("import_s", "product_first_call_s", "to_matrix_first_call_s",
+                    "rotate_first_call_s")  # fmt: skip
+            lines.append(f"| {name} | " + " | ".join(secs(c[k]) for k in keys) + " |")
     lines += [
         "",
         "## One thread",

@@ -21,8 +21,8 @@ the same to the bit; the memory layout of a result is not promised (the componen
 product are the rows of one C array here, while the numpy path's layout varies with the
 batch size).
 
-The loops are compiled in each process at their first call (0.3 to 1.6 s each, measured by
-``benchmarks/run.py``), and again at the first call with another kind of array (strided or
+The loops are compiled in each process at their first call (0.3 to 0.8 s each in the last
+run of ``benchmarks/run.py``), and again at the first call with another kind of array (strided or
 read-only); not cached on disk: numba's cache would not see a change in the kernels of
 ``quaternion.py`` that it compiled into them.
 """
