@@ -265,8 +265,7 @@ def interpolate(
     if method == "slerp":
         comps = [*K[:, i], *K[:, i + 1], h]
         return Quaternion._new(*run(_geodesic, comps, tt.shape, 4), False)
-    with kernel_errors():
-        A, B = _control_points(T, K)
+    A, B = _control_points(T, K)
     comps = [*K[:, i], *K[:, i + 1], *A[:, i], *B[:, i], h]
     if tt.shape == ():
         return Quaternion._new(*run(_squad, comps, (), 4), False)
@@ -277,23 +276,23 @@ def interpolate(
 
 def _control_points(T: np.ndarray, K: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Squad's control points: a_i leaving key i, b_{i+1} arriving at key i + 1; (4, n − 1)."""
-    dt = np.diff(T)
-    with kernel_errors():
+    with kernel_errors():  # the kernels' state, not the caller's
+        dt = np.diff(T)
         spread = dt.max() / dt.min()
-    if spread > 1e300:  # the ratios of neighbouring steps would overflow or underflow
-        raise ValueError("squad: the steps between keys differ by more than 1e300")
-    # they do not change when every step is scaled alike: by the power of two that brings the
-    # longest to [1/2, 1), so that L / dt cannot overflow for steps below 1e-308
-    dt = dt * _power_of_two_scale(dt.max())
-    rel = _hamilton(XNP, K[0, :-1], -K[1, :-1], -K[2, :-1], -K[3, :-1], *K[:, 1:])
-    L = np.stack(_log(XNP, *rel)[1:])  # (3, n − 1): the half rotation vectors of the segments
-    V = L / dt
-    tau = np.empty((3, len(T)))
-    tau[:, 0], tau[:, -1] = V[:, 0], V[:, -1]
-    tau[:, 1:-1] = (dt[1:] * V[:, :-1] + dt[:-1] * V[:, 1:]) / (dt[:-1] + dt[1:])
-    zero = np.zeros(len(dt))
-    out = (dt * tau[:, :-1] - L) / 2
-    into = (L - dt * tau[:, 1:]) / 2
-    A = np.stack(_hamilton(XNP, *K[:, :-1], *_exp(XNP, zero, *out)))
-    B = np.stack(_hamilton(XNP, *K[:, 1:], *_exp(XNP, zero, *into)))
-    return A, B
+        if spread > 1e300:  # the ratios of neighbouring steps would overflow or underflow
+            raise ValueError("squad: the steps between keys differ by more than 1e300")
+        # they do not change when every step is scaled alike: by the power of two that brings the
+        # longest to [1/2, 1), so that L / dt cannot overflow for steps below 1e-308
+        dt = dt * _power_of_two_scale(dt.max())
+        rel = _hamilton(XNP, K[0, :-1], -K[1, :-1], -K[2, :-1], -K[3, :-1], *K[:, 1:])
+        L = np.stack(_log(XNP, *rel)[1:])  # (3, n − 1): the half rotation vectors of the segments
+        V = L / dt
+        tau = np.empty((3, len(T)))
+        tau[:, 0], tau[:, -1] = V[:, 0], V[:, -1]
+        tau[:, 1:-1] = (dt[1:] * V[:, :-1] + dt[:-1] * V[:, 1:]) / (dt[:-1] + dt[1:])
+        zero = np.zeros(len(dt))
+        out = (dt * tau[:, :-1] - L) / 2
+        into = (L - dt * tau[:, 1:]) / 2
+        A = np.stack(_hamilton(XNP, *K[:, :-1], *_exp(XNP, zero, *out)))
+        B = np.stack(_hamilton(XNP, *K[:, 1:], *_exp(XNP, zero, *into)))
+        return A, B
