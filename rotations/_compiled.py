@@ -69,13 +69,19 @@ def _plain(x) -> bool:
 # Each loop computes every entry and folds one flag with &, a reduction the compiler
 # vectorises (a sum of the entries times 0 or an early return would keep it scalar), and
 # reads and writes flat arrays (the strides of a 2-d one, unknown when compiling, would
-# keep it scalar too).
+# keep it scalar too). A loop computes the items lo to hi, so that the worker threads
+# share a batch by their bounds alone (no other kind of array to compile for); it slices
+# there and runs from 0 (a loop from lo stays scalar).
 
 
 @numba.njit(nogil=True)
-def _product_loop(a1, b1, c1, d1, a2, b2, c2, d2, o0, o1, o2, o3) -> bool:
+def _product_loop(a1, b1, c1, d1, a2, b2, c2, d2, out, lo, hi) -> bool:
+    """``out``: (4, n), C order, one row per component."""
+    a1, b1, c1, d1 = a1[lo:hi], b1[lo:hi], c1[lo:hi], d1[lo:hi]
+    a2, b2, c2, d2 = a2[lo:hi], b2[lo:hi], c2[lo:hi], d2[lo:hi]
+    o0, o1, o2, o3 = out[0, lo:hi], out[1, lo:hi], out[2, lo:hi], out[3, lo:hi]
     ok = True
-    for i in range(len(o0)):
+    for i in range(hi - lo):
         r = _hamilton(None, a1[i], b1[i], c1[i], d1[i], a2[i], b2[i], c2[i], d2[i])
         o0[i], o1[i], o2[i], o3[i] = r
         s = r[0] + r[1] + r[2] + r[3]
@@ -84,10 +90,11 @@ def _product_loop(a1, b1, c1, d1, a2, b2, c2, d2, o0, o1, o2, o3) -> bool:
 
 
 @numba.njit(nogil=True)
-def _matrix_loop(a, b, c, d, out) -> bool:
+def _matrix_loop(a, b, c, d, out, lo, hi) -> bool:
     """``out``: the matrices' entries, flat, row by row."""
+    a, b, c, d, out = a[lo:hi], b[lo:hi], c[lo:hi], d[lo:hi], out[9 * lo : 9 * hi]
     ok = True
-    for i in range(len(a)):
+    for i in range(hi - lo):
         r = _matrix_entries(None, a[i], b[i], c[i], d[i])
         for k in range(9):
             out[9 * i + k] = r[k]
@@ -114,13 +121,12 @@ def _rotate_chunk(a, b, c, d, v, out) -> bool:
 
 
 @numba.njit(nogil=True)
-def _rotate_loop(a, b, c, d, v, out) -> bool:
+def _rotate_loop(a, b, c, d, v, out, lo, hi) -> bool:
     """``v``, ``out``: the vectors' entries, flat; the entries are checked a chunk at a
     time, each chunk's just before its rotations (then in the cache)."""
     ok = True
-    n = len(a)
-    for i in range(0, n, _CHUNK):
-        j = min(n, i + _CHUNK)
+    for i in range(lo, hi, _CHUNK):
+        j = min(hi, i + _CHUNK)
         ok &= _rotate_chunk(a[i:j], b[i:j], c[i:j], d[i:j], v[3 * i : 3 * j], out[3 * i : 3 * j])
     return ok
 
@@ -129,52 +135,42 @@ _CHUNK = 4096  # a loop over slices (a loop over start:stop of the whole arrays 
 
 
 def _run(loop, ins: list, n: int) -> bool:
-    """``loop(*ins)``, shared among the worker threads for a long batch (the loops release
-    the GIL); an input (or output) of k n entries holds k per item. The parts are flat
-    slices, as the whole: no other kind of array to compile the loop for."""
+    """``loop(*ins, 0, n)``, shared among the worker threads for a long batch (the loops
+    release the GIL)."""
+    if n < _SHARED:
+        return loop(*ins, 0, n)
     workers = min(_backend.THREADS, n // (2 * _backend.BLOCK))
     if workers <= 1:
-        return loop(*ins)
+        return loop(*ins, 0, n)
     bounds = np.linspace(0, n, workers + 1).astype(int).tolist()
-    jobs = []
-    for lo, hi in zip(bounds[:-1], bounds[1:], strict=True):
-        parts = [x[lo * (len(x) // n) : hi * (len(x) // n)] for x in ins]
-        jobs.append(_backend._pool().submit(loop, *parts))
+    pool = _backend._pool()
+    jobs = [pool.submit(loop, *ins, lo, hi) for lo, hi in zip(bounds, bounds[1:], strict=False)]
     return all([job.result() for job in jobs])
 
 
 def _flat(q, p=None) -> list | None:
-    """The components of ``q`` (and ``p``) flattened, if they all are float arrays of one
-    shape (no broadcast, no symbols, not 0-d: a single quaternion is the numpy path's)."""
-    comps = _arrays(q)
-    if comps is not None and p is not None:
-        more = _arrays(p)
-        comps = None if more is None or more[0].shape != comps[0].shape else comps + more
-    if comps is None or comps[0].ndim == 1:
-        return comps
-    return [x.reshape(-1) for x in comps]
-
-
-def _arrays(q) -> list | None:
-    """``[a, b, c, d]`` if they are float64 arrays of one shape, not 0-d."""
-    a, b, c, d = q.a, q.b, q.c, q.d
-    # chained tests: fewer steps than a loop over the components ("is" is the quick test
-    # of float64; an unpickled float64 array has another dtype object, and needs "==")
-    if not (type(a) is type(b) is type(c) is type(d) is np.ndarray):
+    """The components of ``q`` (and ``p``) flattened, if they all are float64 arrays of
+    one shape (no broadcast, no symbols, not 0-d: a single quaternion is the numpy path's)."""
+    comps = [q.a, q.b, q.c, q.d] if p is None else [q.a, q.b, q.c, q.d, p.a, p.b, p.c, p.d]
+    if not _same(comps):
         return None
-    shape = a.shape
-    if not (shape and shape == b.shape == c.shape == d.shape):
-        return None
-    if not (a.dtype is b.dtype is c.dtype is d.dtype is _F64 or _all_f64(a, b, c, d)):
-        return None
-    return [a, b, c, d]
+    return comps if comps[0].ndim == 1 else [x.reshape(-1) for x in comps]
 
 
-def _all_f64(*x) -> bool:
-    return all(v.dtype == _F64 for v in x)
+def _same(arrays: list) -> bool:
+    """Whether ``arrays`` are float64 ndarrays of one shape, not 0-d."""
+    shape = arrays[0].shape if type(arrays[0]) is np.ndarray else ()
+    for x in arrays:  # one loop, "is" for float64: the quickest tests in Python
+        if type(x) is not np.ndarray or x.shape != shape or x.dtype is not _F64:
+            # an unpickled float64 array has another dtype object
+            return bool(shape) and all(
+                type(x) is np.ndarray and x.shape == shape and x.dtype == _F64 for x in arrays
+            )
+    return bool(shape)
 
 
 _F64 = np.dtype(float)
+_SHARED = 4 * _backend.BLOCK  # the least batch the threads share (2 BLOCK items each)
 
 
 def product(q, p):
@@ -182,14 +178,14 @@ def product(q, p):
     ins = _flat(q, p)
     if ins is None:
         return None
-    n, shape = len(ins[0]), q.a.shape
-    out = np.empty((4, n))
-    rows = list(out)  # flat (the rows of a C array), whole or sliced
-    if not _run(_product_loop, ins + rows, n):
+    shape = q.a.shape
+    out = np.empty((4, *shape))
+    flat = out if len(shape) == 1 else out.reshape((4, -1))
+    if not _run(_product_loop, [*ins, flat], len(ins[0])):
         return None
-    if len(shape) != 1:
-        rows = list(out.reshape((4, *shape)))
-    return _q.Quaternion._new(*rows, False)
+    prod = object.__new__(_q.Quaternion)
+    prod.a, prod.b, prod.c, prod.d, prod.symbolic = out[0], out[1], out[2], out[3], False
+    return prod
 
 
 def to_matrix(q) -> np.ndarray | None:
@@ -206,9 +202,7 @@ def rotate(q, v) -> np.ndarray | None:
     """The vectors ``v`` (a float array of shape ``(*shape, 3)``) rotated by ``q``, or
     None: the numpy path computes them (and checks ``v``; the loop refuses inf and NaN)."""
     ins = _flat(q)
-    if ins is None or type(v) is not np.ndarray or v.dtype is not _F64 and not _all_f64(v):
-        return None
-    if v.shape != (*q.a.shape, 3):
+    if ins is None or not _same([v]) or v.shape != (*q.a.shape, 3):
         return None
     out = np.empty(v.size)
     ok = _run(_rotate_loop, [*ins, v.reshape(-1), out], len(ins[0]))
