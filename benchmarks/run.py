@@ -47,7 +47,7 @@ import rotations._backend as backend
 import rotations.quaternion as qmod
 from rotations import Quaternion
 
-try:  # the optional extra: numba's loops over the kernels of three operations
+try:  # the optional extra: numba's loops over the kernels of four operations
     from rotations import _compiled
 except ImportError:
     _compiled = None
@@ -107,7 +107,8 @@ from rotations import Quaternion
 out = {"import_s": time.perf_counter() - t}
 q, v = Quaternion.from_array(np.random.default_rng(0).normal(size=(5, 4))), np.ones((5, 3))
 for name, call in [("product", lambda: q * q), ("to_matrix", q.to_matrix),
-                   ("rotate", lambda: q.rotate(v))]:
+                   ("rotate", lambda: q.rotate(v)),
+                   ("slerp", lambda: rotations.slerp(q, q, v[:, 0]))]:
     t = time.perf_counter()
     call()
     out[name + "_first_call_s"] = time.perf_counter() - t
@@ -394,7 +395,7 @@ def operations() -> list[Operation]:
     op(
         "slerp", "quat", 5,
         _ours(lambda d: (_Q(d, "key0"), _Q(d, "key1"), d["t"]), lambda x: rot.slerp(*x),
-              _quat_of),
+              _quat_of, compiled=True),
         *peers(
             scipy=Case("scipy",
                        lambda d: (Slerp([0, 1], Rotation.from_quat(
@@ -773,7 +774,7 @@ def summary(ops, rows, meta) -> str:
         lines += [
             "",
             "With the optional extra `compiled` (`ROTATIONS_COMPILED=1`: numba's loops over "
-            "the kernels of these three operations; the others are as above):",
+            "the kernels of the operations below; the others are as above):",
             "",
             head + " |",
             "|---|" + "---|" * len(sizes),
@@ -823,8 +824,8 @@ def summary(ops, rows, meta) -> str:
             "first call of each operation on a batch of 5 (with the extra, the call that "
             "compiles its loop).",
             "",
-            "| | import | first product | first quaternion → matrix | first rotate |",
-            "|---|---|---|---|---|",
+            "| | import | first product | first quaternion → matrix | first rotate | first slerp |",
+            "|---|---|---|---|---|---|",
         ]
 
         def secs(x):
@@ -832,8 +833,9 @@ def summary(ops, rows, meta) -> str:
 
         for name, c in (("plain numpy", plain), ("`ROTATIONS_COMPILED=1`", comp)):
             keys = ("import_s", "product_first_call_s", "to_matrix_first_call_s",
-                    "rotate_first_call_s")  # fmt: skip
-            lines.append(f"| {name} | " + " | ".join(secs(c[k]) for k in keys) + " |")
+                    "rotate_first_call_s", "slerp_first_call_s")  # fmt: skip
+            cells = (secs(c[k]) if k in c else "–" for k in keys)  # "–": not measured then
+            lines.append(f"| {name} | " + " | ".join(cells) + " |")
     lines += [
         "",
         "## One thread",

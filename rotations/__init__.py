@@ -28,9 +28,10 @@ of ``nearest_rotation``.
 
 numpy is the default and the reference. The optional extra ``compiled`` (numba: ``pip
 install -e ".[compiled]"`` in the repository) compiles the very kernels of the product,
-``to_matrix`` and ``rotate`` into loops: with ``ROTATIONS_COMPILED=1`` in the environment
-when rotations is imported, float batches of one shape run there, with the same values to
-the bit (the memory layout of a result, such as whether a product's components are rows of
+``to_matrix``, ``rotate`` and ``slerp`` into loops: with ``ROTATIONS_COMPILED=1`` in the
+environment when rotations is imported, float batches of one shape run there, with the
+same values to the bit (for ``slerp``, where numpy's float64 sin and arctan2 are the C
+library's; the memory layout of a result, such as whether a product's components are rows of
 one array, is not promised: it already varies with the batch size), and anything else (a
 broadcast, magnitudes outside the loops' range, an error: see ``rotations._compiled``) takes
 the numpy path.

@@ -5,21 +5,26 @@ turns it on (it then needs numba: ``pip install -e ".[compiled]"`` in the reposi
 numpy kernels stay the default and the reference; the tests run both and require the same
 bits.
 
-What is compiled is the kernels themselves, ``_hamilton``, ``_matrix_entries`` and
-``_rotated`` (the ones the catalogue proves), called element by element in a loop instead
-of once per block on arrays; so a product, a matrix or a rotated vector costs no numpy
-calls. Only their common case is compiled: batches of one shape; for the product, finite
-results; for a matrix, |q|² within the range that needs no rescaling; for a rotation that
-too, and components and vector entries that are 0 or within [2⁻¹²⁰, 2¹²⁰] in size, where
-no product in the kernel under- or overflows (the numpy path would otherwise rescale). In
-compiled code ``_scaled`` is the in-range case alone: f = 1, and NaN for |x|² out of
-range, which the loop reports. Anything else is left to the numpy path, which computes it,
-or refuses it, exactly as without the extra: a broadcast, a list or another dtype (turned
-away before any loop runs), or a zero, huge or tiny quaternion, a vector entry outside the
-range, an overflow (the loop reports failure). The values are
-the same to the bit; the memory layout of a result is not promised (the components of a
-product are the rows of one C array here, while the numpy path's layout varies with the
-batch size).
+What is compiled is the kernels themselves, ``_hamilton``, ``_matrix_entries``,
+``_rotated`` and ``_slerp`` (the ones the catalogue proves), called element by element in
+a loop instead of once per block on arrays; so a product, a matrix, a rotated vector or a
+slerp costs no numpy calls. In compiled code their ``xp`` is one number at a time, with the
+C library's sqrt, sin and atan2. Only the common case is compiled: batches of one shape
+(for slerp, q0, q1 and t each a single one or a batch of that shape; the short way only);
+for the product, finite results; for the others |q|² within the range that needs no
+rescaling; for a rotation, also components and vector entries that are 0 or within
+[2⁻¹²⁰, 2¹²⁰] in size, where no product in the kernel under- or overflows (the numpy path
+would otherwise rescale); for slerp, a finite t of at most 2⁵² in size. In compiled code
+``_scaled`` is the in-range case alone: f = 1, and NaN for |x|² out of range, which the
+loop reports. Anything else is left to the numpy path, which computes it, or refuses it,
+exactly as without the extra: a broadcast, a list or another dtype (turned away before any
+loop runs), or a zero, huge or tiny quaternion, a vector entry outside the range, an
+overflow, a t out of range (the loop reports failure). The values are the same to the bit
+(for slerp, where numpy's float64 sin and arctan2 are the C library's, as on the x86-64
+machines without AVX-512 that the tests ran on; numpy's own loops for other processors may
+differ in the last bit, and the tests then allow 4 ulps); the memory layout of a result is
+not promised (the components of a product are the rows of one C array here, while the
+numpy path's layout varies with the batch size).
 
 The loops are compiled in each process at their first call (0.3 to 0.8 s each in the last
 run of ``benchmarks/run.py``), and again at the first call with another kind of array (strided or
@@ -30,15 +35,25 @@ read-only); not cached on disk: numba's cache would not see a change in the kern
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numba
 import numpy as np
-from numba.extending import overload, register_jitable
+from numba import types
+from numba.core.imputils import lower_constant
+from numba.extending import (
+    models,
+    overload,
+    overload_method,
+    register_jitable,
+    register_model,
+    typeof_impl,
+)
 
 from . import _backend
 from . import quaternion as _q
 
-__all__ = ["product", "rotate", "to_matrix"]
+__all__ = ["product", "rotate", "slerp", "to_matrix"]
 
 _TINY = _backend._TINY
 _LO, _HI = 2.0**-120, 2.0**120  # rotate: |entries| in which no product under- or overflows
@@ -55,12 +70,52 @@ def _scaled_in_range(xp, x, zero=None):
     return impl
 
 
-_hamilton = numba.njit(_q._hamilton)
-_matrix_entries = numba.njit(_q._matrix_entries)
-_rotated = numba.njit(_q._rotated)
+# xp of the kernels in compiled code: one number at a time, with the functions of math
+# (the C library's, as numpy's float64 sin and arctan2 are where it has no loops of its own)
+class _Math:
+    pass
 
 
-@numba.njit(inline="always")
+class _MathType(types.Dummy):
+    def __init__(self):
+        super().__init__("rotations.xp")
+
+
+_MATH_TYPE = _MathType()
+register_model(_MathType)(models.OpaqueModel)
+typeof_impl.register(_Math)(lambda value, context: _MATH_TYPE)
+lower_constant(_MathType)(lambda context, builder, ty, value: context.get_dummy_value())
+overload_method(_MathType, "sqrt")(lambda xp, x: lambda xp, x: math.sqrt(x))
+overload_method(_MathType, "sin")(lambda xp, x: lambda xp, x: math.sin(x))
+overload_method(_MathType, "atan2")(lambda xp, y, x: lambda xp, y, x: math.atan2(y, x))
+overload_method(_MathType, "where")(lambda xp, c, x, y: lambda xp, c, x, y: x if c else y)
+overload_method(_MathType, "any")(lambda xp, x: lambda xp, x: bool(x))
+_MATH = _Math()
+
+for _kernel in (_q._normalized, _q._canonical, _q._slerp_angle, _q._slerp_weights):
+    register_jitable(_kernel)
+# numpy's rules for floats: x / 0 is ±inf or NaN, as in the numpy kernels (not an error)
+_jit = partial(numba.njit, error_model="numpy")
+_loop = partial(_jit, nogil=True)
+_hamilton = _jit(_q._hamilton)
+_matrix_entries = _jit(_q._matrix_entries)
+_rotated = _jit(_q._rotated)
+_slerp = _jit(_q._slerp)
+
+
+def _at(x, i):
+    """``x[i]``, or ``x`` itself if it is a number (a single quaternion or t)."""
+    return x[i] if isinstance(x, np.ndarray) else x
+
+
+@overload(_at)
+def _at_compiled(x, i):
+    if isinstance(x, types.Array):
+        return lambda x, i: x[i]
+    return lambda x, i: x
+
+
+@_jit(inline="always")
 def _plain(x) -> bool:
     m = abs(x)
     return (m == 0.0) | ((m >= _LO) & (m <= _HI))
@@ -74,7 +129,7 @@ def _plain(x) -> bool:
 # there and runs from 0 (a loop from lo stays scalar).
 
 
-@numba.njit(nogil=True)
+@_loop
 def _product_loop(a1, b1, c1, d1, a2, b2, c2, d2, out, lo, hi) -> bool:
     """``out``: (4, n), C order, one row per component."""
     a1, b1, c1, d1 = a1[lo:hi], b1[lo:hi], c1[lo:hi], d1[lo:hi]
@@ -89,7 +144,7 @@ def _product_loop(a1, b1, c1, d1, a2, b2, c2, d2, out, lo, hi) -> bool:
     return ok
 
 
-@numba.njit(nogil=True)
+@_loop
 def _matrix_loop(a, b, c, d, out, lo, hi) -> bool:
     """``out``: the matrices' entries, flat, row by row."""
     a, b, c, d, out = a[lo:hi], b[lo:hi], c[lo:hi], d[lo:hi], out[9 * lo : 9 * hi]
@@ -102,7 +157,7 @@ def _matrix_loop(a, b, c, d, out, lo, hi) -> bool:
     return ok
 
 
-@numba.njit(inline="always")
+@_jit(inline="always")
 def _all_plain(x) -> bool:
     ok = True
     for j in range(len(x)):
@@ -110,7 +165,7 @@ def _all_plain(x) -> bool:
     return ok
 
 
-@numba.njit
+@_jit
 def _rotate_chunk(a, b, c, d, v, out) -> bool:
     ok = _all_plain(a) & _all_plain(b) & _all_plain(c) & _all_plain(d) & _all_plain(v)
     for i in range(len(a)):
@@ -120,7 +175,7 @@ def _rotate_chunk(a, b, c, d, v, out) -> bool:
     return ok
 
 
-@numba.njit(nogil=True)
+@_loop
 def _rotate_loop(a, b, c, d, v, out, lo, hi) -> bool:
     """``v``, ``out``: the vectors' entries, flat; the entries are checked a chunk at a
     time, each chunk's just before its rotations (then in the cache)."""
@@ -131,6 +186,22 @@ def _rotate_loop(a, b, c, d, v, out, lo, hi) -> bool:
     return ok
 
 
+@_loop
+def _slerp_loop(a0, b0, c0, d0, a1, b1, c1, d1, t, out, lo, hi) -> bool:
+    """Each input a flat array or one number; ``out``: (4, n), one row per component."""
+    o0, o1, o2, o3 = out[0], out[1], out[2], out[3]
+    ok = True
+    for i in range(lo, hi):  # sines and atan2 are calls: no vector loop to keep
+        ti = _at(t, i)
+        r = _slerp(_MATH, _at(a0, i), _at(b0, i), _at(c0, i), _at(d0, i),
+                   _at(a1, i), _at(b1, i), _at(c1, i), _at(d1, i), ti)  # fmt: skip
+        o0[i], o1[i], o2[i], o3[i] = r
+        # False for NaN (|q|² out of range) and for a t that is not finite or too large
+        ok &= (r[0] == r[0]) & (abs(ti) <= _T_MAX)
+    return ok
+
+
+_T_MAX = _q._T_MAX
 _CHUNK = 4096  # a loop over slices (a loop over start:stop of the whole arrays stays scalar)
 
 
@@ -148,10 +219,10 @@ def _run(loop, ins: list, n: int) -> bool:
     return all([job.result() for job in jobs])
 
 
-def _flat(q, p=None) -> list | None:
-    """The components of ``q`` (and ``p``) flattened, if they all are float64 arrays of
-    one shape (no broadcast, no symbols, not 0-d: a single quaternion is the numpy path's)."""
-    comps = [q.a, q.b, q.c, q.d] if p is None else [q.a, q.b, q.c, q.d, p.a, p.b, p.c, p.d]
+def _flat(q) -> list | None:
+    """The components of ``q`` flattened, if they are float64 arrays of one shape (no
+    broadcast, no symbols, not 0-d: a single quaternion is the numpy path's)."""
+    comps = [q.a, q.b, q.c, q.d]
     if not _same(comps):
         return None
     return comps if comps[0].ndim == 1 else [x.reshape(-1) for x in comps]
@@ -175,13 +246,17 @@ _SHARED = 4 * _backend.BLOCK  # the least batch the threads share (2 BLOCK items
 
 def product(q, p):
     """The products ``q p`` (a Quaternion), or None: the numpy path computes them."""
-    ins = _flat(q, p)
-    if ins is None:
+    ins = [q.a, q.b, q.c, q.d, p.a, p.b, p.c, p.d]
+    if not _same(ins):
         return None
-    shape = q.a.shape
+    shape = ins[0].shape
     out = np.empty((4, *shape))
-    flat = out if len(shape) == 1 else out.reshape((4, -1))
-    if not _run(_product_loop, [*ins, flat], len(ins[0])):
+    if len(shape) == 1 and shape[0] < _SHARED:  # the common case, in the fewest steps
+        ok = _product_loop(*ins, out, 0, shape[0])
+    else:
+        flat = [x.reshape(-1) for x in ins]
+        ok = _run(_product_loop, [*flat, out.reshape((4, -1))], len(flat[0]))
+    if not ok:
         return None
     prod = object.__new__(_q.Quaternion)
     prod.a, prod.b, prod.c, prod.d, prod.symbolic = out[0], out[1], out[2], out[3], False
@@ -207,3 +282,30 @@ def rotate(q, v) -> np.ndarray | None:
     out = np.empty(v.size)
     ok = _run(_rotate_loop, [*ins, v.reshape(-1), out], len(ins[0]))
     return out.reshape(v.shape) if ok else None
+
+
+def slerp(q0, q1, t):
+    """``slerp(q0, q1, t)`` the short way (a Quaternion), or None: the numpy path computes
+    it. Each of q0, q1 and t is a single one (Python floats) or a batch, and the batches
+    have one shape."""
+    ins, shape = [], None
+    for group in ([q0.a, q0.b, q0.c, q0.d], [q1.a, q1.b, q1.c, q1.d], [t]):
+        if type(group[0]) is float:
+            if not all([type(x) is float for x in group]):
+                return None
+        elif not _same(group) or shape is not None and group[0].shape != shape:
+            return None
+        else:
+            shape = group[0].shape
+            if len(shape) != 1:
+                group = [x.reshape(-1) for x in group]
+        ins += group
+    if shape is None:  # no batch: the Python floats' path
+        return None
+    out = np.empty((4, *shape))
+    n = out[0].size
+    if not _run(_slerp_loop, [*ins, out if len(shape) == 1 else out.reshape((4, -1))], n):
+        return None
+    q = object.__new__(_q.Quaternion)
+    q.a, q.b, q.c, q.d, q.symbolic = out[0], out[1], out[2], out[3], False
+    return q

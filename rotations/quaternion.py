@@ -945,6 +945,10 @@ def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -
     """
     if not (isinstance(q0, Quaternion) and isinstance(q1, Quaternion)):
         raise TypeError("slerp takes two Quaternion objects")
+    if _fast is not None and shortest:  # the compiled loop, where it applies (else None)
+        out = _fast.slerp(q0, q1, t)
+        if out is not None:
+            return out
     kernel = _slerp if shortest else _slerp_long
     tt = finite_float(t)
     if tt is not None and type(q0.a) is float and type(q1.a) is float:  # Python floats

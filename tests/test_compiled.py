@@ -2,6 +2,7 @@
 the same bits where they apply, and where they do not the numpy path, with the same
 result or the same error."""
 
+import math
 import os
 import pickle
 import subprocess
@@ -15,7 +16,7 @@ from hypothesis import strategies as st
 
 import rotations._backend as backend
 import rotations.quaternion as qmod
-from rotations import Quaternion
+from rotations import Quaternion, slerp
 
 if os.environ.get("CI"):
     import numba  # noqa: F401 - under CI the extra is tested, never skipped
@@ -28,7 +29,14 @@ OPS = {
     "product": lambda q, p, v: (q * p).to_array(),
     "to_matrix": lambda q, p, v: q.to_matrix(),
     "rotate": lambda q, p, v: q.rotate(v),
+    "slerp": lambda q, p, v: slerp(q, p, v[..., 0]).to_array(),  # t outside [0, 1] too
 }
+
+# The compiled slerp calls the C library's sin and atan2; numpy's float64 sin and arctan2
+# are the same functions unless it has loops of its own for the processor (with AVX-512,
+# say), which may differ by an ulp. Then slerp is compared to 4 ulps.
+_x = np.random.default_rng(SEED).uniform(-4, 4, size=(2, 1000))
+LIBM = all(np.sin(x) == math.sin(x) and np.arctan2(x, y) == math.atan2(x, y) for x, y in _x.T)
 
 
 def both(op, q, p, v):
@@ -49,6 +57,9 @@ def assert_same(op, q, p, v):
     numpy_path, compiled = both(op, q, p, v)
     if isinstance(numpy_path, str):
         assert compiled == numpy_path
+    elif op == "slerp" and not LIBM:
+        assert compiled.shape == numpy_path.shape
+        np.testing.assert_array_max_ulp(compiled, numpy_path, maxulp=4)
     else:
         assert compiled.shape == numpy_path.shape and compiled.dtype == numpy_path.dtype
         assert np.array_equal(compiled, numpy_path)  # every bit, signed zeros aside
@@ -104,7 +115,24 @@ def test_the_compiled_loops_are_taken():
         assert _compiled.product(q, p) is not None
         assert _compiled.to_matrix(q) is not None
         assert _compiled.rotate(q, rng.normal(size=(*shape, 3))) is not None
+        assert _compiled.slerp(q, p, rng.normal(size=shape)) is not None
     assert _compiled.rotate(q, [[1.0, 2.0, 3.0]] * 50) is None  # a list: the numpy path
+
+
+def test_slerp_with_single_quaternions_or_a_single_t():
+    """Interpolation between two keys at many times, or of two batches at one time, runs
+    compiled; a t that broadcasts, a list, an int or a 0-d array is the numpy path's."""
+    rng = np.random.default_rng(SEED)
+    k0, k1 = batch(rng.normal(size=(2, 4)))
+    q, p = batch(rng.normal(size=(6, 4))), batch(rng.normal(size=(6, 4)))
+    t = np.linspace(-0.5, 1.5, 12).reshape(2, 6)
+    for args in [(k0, k1, t), (k0, p, t[0]), (q, k1, t[1]), (q, p, 0.3), (k0, p, -2.0)]:
+        assert _compiled.slerp(*args) is not None
+    for args in [(q, p, t), (q, p, [0.5] * 6), (q, p, 1), (q, p, np.array(0.5)), (k0, k1, 0.5)]:
+        assert _compiled.slerp(*args) is None
+    for q0, q1, tt in [(k0, k1, t), (k0, p, t[0]), (q, p, 0.3), (q, p, t), (q, p, np.array(0.5)),
+                       (q, k1, np.full(6, 2.0**52)), (q, k1, np.full(6, 2.0**53))]:  # fmt: skip
+        assert_same("slerp", q0, q1, np.stack([tt + 0 * q1.a * q0.a] * 3, axis=-1))
 
 
 HARD = {
