@@ -47,7 +47,7 @@ import rotations._backend as backend
 import rotations.quaternion as qmod
 from rotations import Quaternion
 
-try:  # the optional extra: numba's loops over the kernels of four operations
+try:  # the optional extra: numba's loops over the kernels of five operations
     from rotations import _compiled
 except ImportError:
     _compiled = None
@@ -108,7 +108,8 @@ out = {"import_s": time.perf_counter() - t}
 q, v = Quaternion.from_array(np.random.default_rng(0).normal(size=(5, 4))), np.ones((5, 3))
 for name, call in [("product", lambda: q * q), ("to_matrix", q.to_matrix),
                    ("rotate", lambda: q.rotate(v)),
-                   ("slerp", lambda: rotations.slerp(q, q, v[:, 0]))]:
+                   ("slerp", lambda: rotations.slerp(q, q, v[:, 0])),
+                   ("axis_angle", lambda: rotations.axis_angle_to_matrix(v, v[:, 0]))]:
     t = time.perf_counter()
     call()
     out[name + "_first_call_s"] = time.perf_counter() - t
@@ -370,7 +371,8 @@ def operations() -> list[Operation]:
     )  # fmt: skip
     op(
         "axis–angle → matrix", "array", 13,
-        _ours(lambda d: (d["axis"], d["angle"]), lambda x: rot.axis_angle_to_matrix(*x)),
+        _ours(lambda d: (d["axis"], d["angle"]), lambda x: rot.axis_angle_to_matrix(*x),
+              compiled=True),
         *peers(
             # scipy takes rotation vectors only
             scipy=Case("scipy", lambda d: d["rotvec"],
@@ -824,8 +826,9 @@ def summary(ops, rows, meta) -> str:
             "first call of each operation on a batch of 5 (with the extra, the call that "
             "compiles its loop).",
             "",
-            "| | import | first product | first quaternion → matrix | first rotate | first slerp |",
-            "|---|---|---|---|---|---|",
+            "| | import | first product | first quaternion → matrix | first rotate | first slerp "
+            "| first axis–angle → matrix |",
+            "|---|---|---|---|---|---|---|",
         ]
 
         def secs(x):
@@ -833,7 +836,8 @@ def summary(ops, rows, meta) -> str:
 
         for name, c in (("plain numpy", plain), ("`ROTATIONS_COMPILED=1`", comp)):
             keys = ("import_s", "product_first_call_s", "to_matrix_first_call_s",
-                    "rotate_first_call_s", "slerp_first_call_s")  # fmt: skip
+                    "rotate_first_call_s", "slerp_first_call_s",
+                    "axis_angle_first_call_s")  # fmt: skip
             cells = (secs(c[k]) if k in c else "–" for k in keys)  # "–": not measured then
             lines.append(f"| {name} | " + " | ".join(cells) + " |")
     lines += [

@@ -28,13 +28,13 @@ of ``nearest_rotation``.
 
 numpy is the default and the reference. The optional extra ``compiled`` (numba: ``pip
 install -e ".[compiled]"`` in the repository) compiles the very kernels of the product,
-``to_matrix``, ``rotate`` and ``slerp`` into loops: with ``ROTATIONS_COMPILED=1`` in the
-environment when rotations is imported, float batches of one shape run there, with the
-same values to the bit (for ``slerp``, where numpy's float64 sin and arctan2 are the C
-library's; the memory layout of a result, such as whether a product's components are rows of
-one array, is not promised: it already varies with the batch size), and anything else (a
-broadcast, magnitudes outside the loops' range, an error: see ``rotations._compiled``) takes
-the numpy path.
+``to_matrix``, ``rotate``, ``slerp`` and ``axis_angle_to_matrix`` into loops: with
+``ROTATIONS_COMPILED=1`` in the environment when rotations is imported, float batches of
+one shape run there, with the same values to the bit (for the last two, where numpy's
+float64 sin, arctan2 and tan are the C library's; the memory layout of a result, such as
+whether a product's components are rows of one array, is not promised: it already varies
+with the batch size), and anything else (a broadcast, magnitudes outside the loops' range,
+an error: see ``rotations._compiled``) takes the numpy path.
 
 >>> import rotations as rot
 >>> I, J, K = rot.Quaternion(0, 1, 0, 0), rot.Quaternion(0, 0, 1, 0), rot.Quaternion(0, 0, 0, 1)
@@ -44,6 +44,8 @@ True
 array([0., 1., 0.])
 """
 
+from . import _backend
+from . import quaternion as _q
 from .axis_angle import axis_angle_to_matrix, matrix_to_axis_angle
 from .euler import SEQUENCES, GimbalLockWarning, euler_to_matrix, matrix_to_euler
 from .expmap import angle_between, matrix_to_rotvec, rotvec_to_matrix
@@ -59,6 +61,16 @@ from .matrices import (
     rot_z,
 )
 from .quaternion import Quaternion, slerp
+
+if _backend.COMPILED:  # the optional extra: loops compiled from the kernels of the modules above
+    try:
+        from . import _compiled
+    except ImportError as exc:
+        raise ImportError(
+            "ROTATIONS_COMPILED=1 needs numba (pip install numba; in the repository, "
+            "pip install -e '.[compiled]')"
+        ) from exc
+    _q._fast = _compiled
 
 __version__ = "0.1.0"
 

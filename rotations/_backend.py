@@ -302,6 +302,13 @@ class _Choice:
         self.weights = weights
 
 
+def _cos_sin_of_tan(t):
+    """(cos x, sin x) from t = tan(x/2) (:meth:`NP.cos_sin`; compiled too)."""
+    t2 = t * t
+    r = 1.0 / (1.0 + t2)
+    return 1.0 - (t2 + t2) * r, (t + t) * r
+
+
 class NP:
     """Array namespace: numpy.
 
@@ -338,10 +345,7 @@ class NP:
         of 2⁻¹⁰⁷⁴, and the sine loses that bit (5e-324 gives 0). |t| stays below about 1e19
         for every float, so t² does not overflow.
         """
-        t = np.tan(x * 0.5)
-        t2 = t * t
-        r = 1.0 / (1.0 + t2)
-        return 1.0 - (t2 + t2) * r, (t + t) * r
+        return _cos_sin_of_tan(np.tan(x * 0.5))
 
     @staticmethod
     def argmax(*values):

@@ -6,25 +6,32 @@ numpy kernels stay the default and the reference; the tests run both and require
 bits.
 
 What is compiled is the kernels themselves, ``_hamilton``, ``_matrix_entries``,
-``_rotated`` and ``_slerp`` (the ones the catalogue proves), called element by element in
-a loop instead of once per block on arrays; so a product, a matrix, a rotated vector or a
-slerp costs no numpy calls. In compiled code their ``xp`` is one number at a time, with the
-C library's sqrt, sin and atan2. Only the common case is compiled: batches of one shape
-(for slerp, q0, q1 and t each a single one or a batch of that shape; the short way only);
-for the product, finite results; for the others |q|² within the range that needs no
-rescaling; for a rotation, also components and vector entries that are 0 or within
-[2⁻¹²⁰, 2¹²⁰] in size, where no product in the kernel under- or overflows (the numpy path
-would otherwise rescale); for slerp, a finite t of at most 2⁵² in size. In compiled code
-``_scaled`` is the in-range case alone: f = 1, and NaN for |x|² out of range, which the
-loop reports. Anything else is left to the numpy path, which computes it, or refuses it,
-exactly as without the extra: a broadcast, a list or another dtype (turned away before any
-loop runs), or a zero, huge or tiny quaternion, a vector entry outside the range, an
-overflow, a t out of range (the loop reports failure). The values are the same to the bit
-(for slerp, where numpy's float64 sin and arctan2 are the C library's, as on the x86-64
-machines without AVX-512 that the tests ran on; numpy's own loops for other processors may
-differ in the last bit, and the tests then allow 4 ulps); the memory layout of a result is
-not promised (the components of a product are the rows of one C array here, while the
-numpy path's layout varies with the batch size).
+``_rotated``, ``_slerp`` and ``_rodrigues`` (the ones the catalogue proves), called element
+by element in a loop instead of once per block on arrays; so a product, a matrix, a rotated
+vector, a slerp or the matrix of an axis and angle costs no numpy calls. In compiled code
+their ``xp`` is one number at a time, computed as the numpy namespace computes it: the C
+library's sqrt, sin, atan2 and tan, and the cosine and sine from the tangent of the half
+angle.
+
+Only the common case is compiled: batches of one shape (for slerp, q0, q1 and t each a
+single one or a batch of that shape, the short way only; for an axis and angle, one angle,
+a Python float, may go with a batch of axes); for the product, finite results; for the
+others |q|² (or |axis|²) within the range that needs no rescaling; for a rotation, also
+components and vector entries that are 0 or within [2⁻¹²⁰, 2¹²⁰] in size, where no product
+in the kernel under- or overflows (the numpy path would otherwise rescale); for slerp, a
+finite t of at most 2⁵² in size. In compiled code ``_scaled`` is the in-range case alone:
+f = 1, and NaN for |x|² out of range, which the loop reports. Anything else is left to the
+numpy path, which computes it, or refuses it, exactly as without the extra: a broadcast, a
+list or another dtype (turned away before any loop runs), or a zero, huge or tiny
+quaternion, a vector entry outside the range, an overflow, a t out of range (the loop
+reports failure).
+
+The values are the same to the bit (for slerp and an axis and angle, where numpy's float64
+sin, arctan2 and tan are the C library's, as on the x86-64 machine without AVX-512 that the
+tests ran on; numpy's own loops for other processors may differ in the last bit, and the
+tests then allow 4 ulps); the memory layout of a result is not promised (the components of
+a product are the rows of one C array here, while the numpy path's layout varies with the
+batch size).
 
 The loops are compiled in each process at their first call (0.3 to 0.8 s each in the last
 run of ``benchmarks/run.py``), and again at the first call with another kind of array (strided or
@@ -51,9 +58,10 @@ from numba.extending import (
 )
 
 from . import _backend
+from . import axis_angle as _axis_angle
 from . import quaternion as _q
 
-__all__ = ["product", "rotate", "slerp", "to_matrix"]
+__all__ = ["axis_angle_to_matrix", "product", "rotate", "slerp", "to_matrix"]
 
 _TINY = _backend._TINY
 _LO, _HI = 2.0**-120, 2.0**120  # rotate: |entries| in which no product under- or overflows
@@ -70,8 +78,9 @@ def _scaled_in_range(xp, x, zero=None):
     return impl
 
 
-# xp of the kernels in compiled code: one number at a time, with the functions of math
-# (the C library's, as numpy's float64 sin and arctan2 are where it has no loops of its own)
+# xp of the kernels in compiled code: one number at a time, computed as the numpy namespace
+# NP computes it (math's sqrt, sin, atan2 and tan are the C library's, as numpy's float64
+# ones are where it has no loops of its own)
 class _Math:
     pass
 
@@ -90,9 +99,13 @@ overload_method(_MathType, "sin")(lambda xp, x: lambda xp, x: math.sin(x))
 overload_method(_MathType, "atan2")(lambda xp, y, x: lambda xp, y, x: math.atan2(y, x))
 overload_method(_MathType, "where")(lambda xp, c, x, y: lambda xp, c, x, y: x if c else y)
 overload_method(_MathType, "any")(lambda xp, x: lambda xp, x: bool(x))
+overload_method(_MathType, "cos_sin")(
+    lambda xp, x: lambda xp, x: _backend._cos_sin_of_tan(math.tan(x * 0.5))
+)
 _MATH = _Math()
 
-for _kernel in (_q._normalized, _q._canonical, _q._slerp_angle, _q._slerp_weights):
+for _kernel in (_q._normalized, _q._canonical, _q._slerp_angle, _q._slerp_weights,
+                _backend._cos_sin_of_tan):  # fmt: skip
     register_jitable(_kernel)
 # numpy's rules for floats: x / 0 is ±inf or NaN, as in the numpy kernels (not an error)
 _jit = partial(numba.njit, error_model="numpy")
@@ -101,6 +114,7 @@ _hamilton = _jit(_q._hamilton)
 _matrix_entries = _jit(_q._matrix_entries)
 _rotated = _jit(_q._rotated)
 _slerp = _jit(_q._slerp)
+_rodrigues = _jit(_axis_angle._rodrigues)
 
 
 def _at(x, i):
@@ -198,6 +212,19 @@ def _slerp_loop(a0, b0, c0, d0, a1, b1, c1, d1, t, out, lo, hi) -> bool:
         o0[i], o1[i], o2[i], o3[i] = r
         # False for NaN (|q|² out of range) and for a t that is not finite or too large
         ok &= (r[0] == r[0]) & (abs(ti) <= _T_MAX)
+    return ok
+
+
+@_loop
+def _rodrigues_loop(w, theta, out, lo, hi) -> bool:
+    """``w``, ``out``: the axes' and the matrices' entries, flat; ``theta`` flat or one."""
+    w, out = w[3 * lo : 3 * hi], out[9 * lo : 9 * hi]
+    ok = True
+    for i in range(hi - lo):
+        r = _rodrigues(_MATH, w[3 * i], w[3 * i + 1], w[3 * i + 2], _at(theta, lo + i))
+        for k in range(9):
+            out[9 * i + k] = r[k]
+        ok &= r[0] == r[0]  # NaN where |w|² is out of range or θ not finite
     return ok
 
 
@@ -309,3 +336,19 @@ def slerp(q0, q1, t):
     q = object.__new__(_q.Quaternion)
     q.a, q.b, q.c, q.d, q.symbolic = out[0], out[1], out[2], out[3], False
     return q
+
+
+def axis_angle_to_matrix(axis, angle) -> np.ndarray | None:
+    """The matrices ``(*shape, 3, 3)`` for the axes ``(*shape, 3)`` and the angles (of
+    ``shape``, or one Python float), or None: the numpy path computes them."""
+    if not _same([axis]) or axis.ndim < 2 or axis.shape[-1] != 3:
+        return None
+    shape = axis.shape[:-1]
+    if type(angle) is not float:
+        if not _same([angle]) or angle.shape != shape:
+            return None
+        angle = angle.reshape(-1)
+    w = axis.reshape(-1)
+    n = len(w) // 3
+    out = np.empty(9 * n)
+    return out.reshape((*shape, 3, 3)) if _run(_rodrigues_loop, [w, angle, out], n) else None

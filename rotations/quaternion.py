@@ -22,7 +22,6 @@ from numpy.typing import ArrayLike
 from ._backend import (
     ATOL,
     BLOCK,
-    COMPILED,
     NP,
     PY,
     SP,
@@ -1206,13 +1205,6 @@ def _slerp_long(xp, *args):
     return _slerp(xp, *args, longway=True)
 
 
-# the compiled loops over the kernels above (the optional extra), when ROTATIONS_COMPILED=1
+# the compiled loops over the kernels (rotations._compiled, the optional extra): set by the
+# package once every module is loaded, when ROTATIONS_COMPILED=1
 _fast = None
-if COMPILED:
-    try:
-        from . import _compiled as _fast  # noqa: E402 - it compiles the kernels defined above
-    except ImportError as exc:
-        raise ImportError(
-            "ROTATIONS_COMPILED=1 needs numba (pip install numba; in the repository, "
-            "pip install -e '.[compiled]')"
-        ) from exc

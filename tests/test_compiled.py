@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 
 import rotations._backend as backend
 import rotations.quaternion as qmod
-from rotations import Quaternion, slerp
+from rotations import Quaternion, axis_angle_to_matrix, slerp
 
 if os.environ.get("CI"):
     import numba  # noqa: F401 - under CI the extra is tested, never skipped
@@ -30,13 +30,22 @@ OPS = {
     "to_matrix": lambda q, p, v: q.to_matrix(),
     "rotate": lambda q, p, v: q.rotate(v),
     "slerp": lambda q, p, v: slerp(q, p, v[..., 0]).to_array(),  # t outside [0, 1] too
+    "axis-angle": lambda q, p, v: axis_angle_to_matrix(v, angles(q)),
 }
 
-# The compiled slerp calls the C library's sin and atan2; numpy's float64 sin and arctan2
-# are the same functions unless it has loops of its own for the processor (with AVX-512,
-# say), which may differ by an ulp. Then slerp is compared to 4 ulps.
+
+def angles(q):
+    """4 a: angles past ±2π (and inf, refused, for the huge a of the property test)."""
+    with np.errstate(over="ignore"):
+        return 4 * q.a
+
+
+# The compiled slerp and axis-angle call the C library's sin, atan2 and tan; numpy's float64
+# ones are the same functions unless it has loops of its own for the processor (with
+# AVX-512, say), which may differ by an ulp. Then they are compared to 4 ulps.
 _x = np.random.default_rng(SEED).uniform(-4, 4, size=(2, 1000))
-LIBM = all(np.sin(x) == math.sin(x) and np.arctan2(x, y) == math.atan2(x, y) for x, y in _x.T)
+LIBM = all(np.sin(x) == math.sin(x) and np.arctan2(x, y) == math.atan2(x, y)
+           and np.tan(x) == math.tan(x) for x, y in _x.T)  # fmt: skip
 
 
 def both(op, q, p, v):
@@ -57,7 +66,7 @@ def assert_same(op, q, p, v):
     numpy_path, compiled = both(op, q, p, v)
     if isinstance(numpy_path, str):
         assert compiled == numpy_path
-    elif op == "slerp" and not LIBM:
+    elif op in ("slerp", "axis-angle") and not LIBM:
         assert compiled.shape == numpy_path.shape
         np.testing.assert_array_max_ulp(compiled, numpy_path, maxulp=4)
     else:
@@ -116,7 +125,23 @@ def test_the_compiled_loops_are_taken():
         assert _compiled.to_matrix(q) is not None
         assert _compiled.rotate(q, rng.normal(size=(*shape, 3))) is not None
         assert _compiled.slerp(q, p, rng.normal(size=shape)) is not None
+        assert _compiled.axis_angle_to_matrix(rng.normal(size=(*shape, 3)), q.a) is not None
     assert _compiled.rotate(q, [[1.0, 2.0, 3.0]] * 50) is None  # a list: the numpy path
+
+
+def test_axis_angle_with_one_angle_or_a_broadcast():
+    """One Python float angle for a batch of axes runs compiled; an angle that broadcasts,
+    a list, an int, a 0-d array or one axis is the numpy path's."""
+    rng = np.random.default_rng(SEED)
+    axes, angles = rng.normal(size=(4, 5, 3)), rng.uniform(-7, 7, size=(4, 5))
+    for angle in [angles, 0.3, -1e300, 2.0**60]:
+        assert _compiled.axis_angle_to_matrix(axes, angle) is not None
+        assert_same("axis-angle", Quaternion._new(angle, 0, 0, 0, False), None, axes)
+    refused = [(axes, angles[0]), (axes, 1), (axes, np.array(0.3)), (axes, angles.tolist()),
+               (axes[0, 0], 0.5), (axes.tolist(), angles)]  # fmt: skip
+    for axis, angle in refused:
+        assert _compiled.axis_angle_to_matrix(axis, angle) is None
+    assert_same("axis-angle", batch(rng.normal(size=(5, 4))), None, axes)  # a broadcast
 
 
 def test_slerp_with_single_quaternions_or_a_single_t():
