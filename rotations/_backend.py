@@ -63,6 +63,7 @@ def _as_real(x: Any, name: str) -> np.ndarray:
 
 
 _REAL_TYPES = (float, int, np.float64, np.float32, np.int64, np.int32)
+_F64 = np.dtype(float)
 
 
 def finite_floats(x: Any, n: int):
@@ -70,6 +71,9 @@ def finite_floats(x: Any, n: int):
     ``x`` is and they are finite reals; else None (and the caller takes the general path,
     which names the problem). The fast way in for a single rotation."""
     if type(x) is np.ndarray:
+        if x.dtype is _F64 and x.shape == (n,):  # the common case, in the fewest steps
+            values = x.tolist()
+            return values if all(map(math.isfinite, values)) else None
         if x.shape != (n,) or x.dtype.kind not in "iuf":
             return None
         values = x.tolist()

@@ -25,7 +25,15 @@ from ._backend import (
     trailing_shape,
 )
 from .matrices import _check_atol, _entries
-from .quaternion import Quaternion, _axis_angle, _from_matrices, _rows, _scaled, _symbolic_vector
+from .quaternion import (
+    Quaternion,
+    _axis_angle,
+    _from_matrices,
+    _from_one_matrix,
+    _rows,
+    _scaled,
+    _symbolic_vector,
+)
 
 __all__ = ["axis_angle_to_matrix", "matrix_to_axis_angle"]
 
@@ -133,7 +141,7 @@ def matrix_to_axis_angle(R: ArrayLike, atol: float = ATOL):
     _check_atol(atol)
     entries, shape = _entries(R, rows=True)
     if shape == ():
-        return Quaternion.from_matrix(R, atol).to_axis_angle()
+        return Quaternion._new(*_from_one_matrix(entries, atol, R), False).to_axis_angle()
     # one pass: each block's matrices to quaternions (validated) to axes and angles
     out = _from_matrices(entries, shape, atol, R, lambda *q: _axis_angle(NP, *q), 4, False)
     return out[..., :3] + 0.0, np.ascontiguousarray(out[..., 3])

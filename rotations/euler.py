@@ -36,7 +36,7 @@ from ._backend import (
     trailing_shape,
 )
 from .matrices import _check_atol, _entries, _principal
-from .quaternion import Quaternion, _from_matrices
+from .quaternion import _from_matrices, _from_one_matrix
 
 __all__ = ["GimbalLockWarning", "SEQUENCES", "euler_to_matrix", "matrix_to_euler"]
 
@@ -310,8 +310,8 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = ATOL) -> np.ndarray:
     _check_atol(atol)
     entries, shape = _entries(R, rows=True)
     if shape == ():
-        q = Quaternion.from_matrix(R, atol)  # validates R
-        *angles, locked = _euler_angles(PY, plan, extrinsic, *q.components())
+        q = _from_one_matrix(entries, atol, R)  # validates R
+        *angles, locked = _euler_angles(PY, plan, extrinsic, *q)
         out = np.array([x + 0.0 for x in angles])
     else:  # one pass: each block's matrices to quaternions (validated) to angles
         locks = []  # one flag per block

@@ -543,9 +543,11 @@ class Quaternion:
                [ 1.,  0.,  0.],
                [ 0.,  0.,  1.]])
         """
+        if type(self.a) is float:  # a single one: Python floats
+            return np.array(_matrix_entries(PY, self.a, self.b, self.c, self.d)).reshape(3, 3)
         if self.symbolic:
             return assemble(_rows(_matrix_entries(SP, *self.components())), True)
-        if type(self.a) is float or self.shape == ():  # a single one: Python floats
+        if self.shape == ():  # numpy scalars or 0-d arrays
             return np.array(_matrix_entries(PY, *self.components())).reshape(3, 3)
         if _fast is not None:  # the compiled loop, where it applies (else None)
             out = _fast.to_matrix(self)
@@ -760,9 +762,7 @@ class Quaternion:
         _check_atol(atol)
         entries, shape = _entries(R, rows=True)
         if shape == ():
-            err, det = _defects(PY, *entries)
-            _raise_defects(err, det, atol, R)
-            return cls._new(*(x + 0.0 for x in _canonical(PY, *_shepperd(PY, *entries))), False)
+            return cls._new(*_from_one_matrix(entries, atol, R), False)
         out = _from_matrices(entries, shape, atol, R)
         return cls._new(out[0], out[1], out[2], out[3], False)
 
@@ -969,6 +969,14 @@ def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -
     ins = [flat_or_scalar(x, shape) for x in (*comps, t)]
     out = blocked(lambda *x: kernel(NP, *x), ins, 4, True, shape)
     return Quaternion._new(out[0], out[1], out[2], out[3], False)
+
+
+def _from_one_matrix(entries: list, atol: float, R) -> list:
+    """The unit quaternion of one matrix, given as its nine entries (Python floats, row by
+    row), checked as :meth:`Quaternion.from_matrix` checks it."""
+    err, det = _defects(PY, *entries)
+    _raise_defects(err, det, atol, R)
+    return [x + 0.0 for x in _canonical(PY, *_shepperd(PY, *entries))]
 
 
 def _from_matrices(entries, shape, atol, R, then=None, count=4, soa=True):
