@@ -66,13 +66,13 @@ def axis_angle_to_matrix(axis: ArrayLike, angle: ArrayLike):
     >>> np.allclose(axis_angle_to_matrix([0, 1, 0], 0.7), rot_y(0.7))
     True
     """
+    w, theta = finite_floats(axis, 3), finite_float(angle)
+    if w is not None and theta is not None:  # one turn: Python floats
+        return np.array(_rodrigues(PY, *w, theta)).reshape(3, 3)
     if _quaternion._fast is not None:  # the compiled loop, where it applies (else None)
         out = _quaternion._fast.axis_angle_to_matrix(axis, angle)
         if out is not None:
             return out
-    w, theta = finite_floats(axis, 3), finite_float(angle)
-    if w is not None and theta is not None:  # one turn: Python floats
-        return np.array(_rodrigues(PY, *w, theta)).reshape(3, 3)
     if is_symbolic(axis, angle):
         w = _symbolic_vector(axis, "axis")
         return assemble(_rows(_rodrigues(SP, *w, sympy().sympify(angle))), True)

@@ -944,16 +944,16 @@ def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -
     """
     if not (isinstance(q0, Quaternion) and isinstance(q1, Quaternion)):
         raise TypeError("slerp takes two Quaternion objects")
-    if _fast is not None and shortest:  # the compiled loop, where it applies (else None)
-        out = _fast.slerp(q0, q1, t)
-        if out is not None:
-            return out
     kernel = _slerp if shortest else _slerp_long
     tt = finite_float(t)
     if tt is not None and type(q0.a) is float and type(q1.a) is float:  # Python floats
         if abs(tt) > _T_MAX:
             _t_too_large()
         return Quaternion._new(*kernel(PY, *q0.components(), *q1.components(), tt), False)
+    if _fast is not None and shortest:  # the compiled loop, where it applies (else None)
+        out = _fast.slerp(q0, q1, t)
+        if out is not None:
+            return out
     if q0.symbolic or q1.symbolic or is_symbolic(t):
         raise ValueError(
             "slerp needs numbers: its branches (short way, small angle) are not decided by "
