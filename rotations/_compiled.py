@@ -14,8 +14,10 @@ library's sqrt, sin, atan2 and tan, and the cosine and sine from the tangent of 
 angle.
 
 Only the common case is compiled: batches of one shape (for slerp, q0, q1 and t each a
-single one or a batch of that shape, the short way only; for an axis and angle, one angle,
-a Python float, may go with a batch of axes); for the product, finite results; for the
+single one or a batch of that shape, the short way only, and not two single keys with a t
+of a block (32768) or more, where the numpy path, which finds their angle once instead of
+per item, is quicker; for an axis and angle, one angle, a Python float, may go with a batch
+of axes); for the product, finite results; for the
 others |q|² (or |axis|²) within the range that needs no rescaling; for a rotation, also
 components and vector entries that are 0 or within [2⁻¹²⁰, 2¹²⁰] in size, where no product
 in the kernel under- or overflows (the numpy path would otherwise rescale); for slerp, a
@@ -328,6 +330,9 @@ def slerp(q0, q1, t):
                 group = [x.reshape(-1) for x in group]
         ins += group
     if shape is None:  # no batch: the Python floats' path
+        return None
+    if type(q0.a) is float and type(q1.a) is float and ins[-1].size >= _backend.BLOCK:
+        # two single keys and a long t: the numpy path finds their angle once, not per item
         return None
     out = np.empty((4, *shape))
     n = out[0].size

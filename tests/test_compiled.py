@@ -145,16 +145,20 @@ def test_axis_angle_with_one_angle_or_a_broadcast():
 
 
 def test_slerp_with_single_quaternions_or_a_single_t():
-    """Interpolation between two keys at many times, or of two batches at one time, runs
-    compiled; a t that broadcasts, a list, an int or a 0-d array is the numpy path's."""
+    """Interpolation between two keys at many times (fewer than a block), or of two batches
+    at one time, runs compiled; a t that broadcasts, a list, an int or a 0-d array is the
+    numpy path's."""
     rng = np.random.default_rng(SEED)
     k0, k1 = batch(rng.normal(size=(2, 4)))
     q, p = batch(rng.normal(size=(6, 4))), batch(rng.normal(size=(6, 4)))
     t = np.linspace(-0.5, 1.5, 12).reshape(2, 6)
     for args in [(k0, k1, t), (k0, p, t[0]), (q, k1, t[1]), (q, p, 0.3), (k0, p, -2.0)]:
         assert _compiled.slerp(*args) is not None
-    for args in [(q, p, t), (q, p, [0.5] * 6), (q, p, 1), (q, p, np.array(0.5)), (k0, k1, 0.5)]:
+    long = np.linspace(0, 1, backend.BLOCK)  # two keys and a long t: numpy finds Ω once
+    for args in [(q, p, t), (q, p, [0.5] * 6), (q, p, 1), (q, p, np.array(0.5)), (k0, k1, 0.5),
+                 (k0, k1, long)]:  # fmt: skip
         assert _compiled.slerp(*args) is None
+    assert _compiled.slerp(k0, k1, long[:-1]) is not None
     for q0, q1, tt in [(k0, k1, t), (k0, p, t[0]), (q, p, 0.3), (q, p, t), (q, p, np.array(0.5)),
                        (q, k1, np.full(6, 2.0**52)), (q, k1, np.full(6, 2.0**53))]:  # fmt: skip
         assert_same("slerp", q0, q1, np.stack([tt + 0 * q1.a * q0.a] * 3, axis=-1))
