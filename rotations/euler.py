@@ -145,6 +145,7 @@ def euler_to_matrix(angles: ArrayLike, seq: str):
 
 
 @functools.cache
+@functools.cache
 def _order(axes: str, extrinsic: bool) -> tuple[int, int, int]:
     """The axes (0, 1, 2 for x, y, z) of the product as written, R_i R_j R_k."""
     order = tuple("xyz".index(ax) for ax in axes)
