@@ -6,8 +6,9 @@ integers) and decided by one of these methods:
 ``expand``
     A polynomial identity: every residual expands to 0.
 ``cancel``
-    A rational identity: every residual cancels to 0 (``together`` then ``cancel``), so it
-    is 0 wherever its denominators are not.
+    A rational identity: every residual, brought over one denominator (``together``), has
+    a numerator that expands to 0, so it is 0 wherever its denominators are not (for one
+    that is not 0, ``cancel`` says what is left).
 ``groebner``
     An identity that holds on a variety, such as unit quaternions: the numerator :math:`N`
     of every residual lies in the ideal of the relations :math:`g_i` (for example
@@ -510,9 +511,12 @@ def decide_built(
         return "", None
     if method == "cancel":
         for k, e in enumerate(exprs):
-            left = sp.cancel(sp.together(e))
-            if left != 0:
-                return f"nonzero residual {k}: {sp.sstr(left)[:200]}", None
+            whole = sp.together(e)
+            # a zero numerator decides it; cancelling common factors first takes longer
+            if sp.expand(sp.fraction(whole)[0]) != 0:
+                left = sp.cancel(whole)
+                if left != 0:
+                    return f"nonzero residual {k}: {sp.sstr(left)[:200]}", None
         return "", None
     if method == "groebner" and not rels:
         raise Refused("a groebner identity needs relations")
