@@ -67,6 +67,7 @@ __all__ = ["axis_angle_to_matrix", "product", "rotate", "slerp", "to_matrix"]
 
 _TINY = _backend._TINY
 _LO, _HI = 2.0**-120, 2.0**120  # rotate: |entries| in which no product under- or overflows
+_T_MAX = _q._T_MAX  # slerp: the largest |t|
 
 register_jitable(_q._squares)
 
@@ -230,7 +231,6 @@ def _rodrigues_loop(w, theta, out, lo, hi) -> bool:
     return ok
 
 
-_T_MAX = _q._T_MAX
 _CHUNK = 4096  # a loop over slices (a loop over start:stop of the whole arrays stays scalar)
 
 
@@ -287,7 +287,7 @@ def product(q, p):
         ok = _run(_product_loop, [*flat, out.reshape((4, -1))], len(flat[0]))
     if not ok:
         return None
-    prod = object.__new__(_q.Quaternion)
+    prod = object.__new__(_q.Quaternion)  # Quaternion._new, one call fewer
     prod.a, prod.b, prod.c, prod.d, prod.symbolic = out[0], out[1], out[2], out[3], False
     return prod
 
@@ -338,9 +338,7 @@ def slerp(q0, q1, t):
     n = out[0].size
     if not _run(_slerp_loop, [*ins, out if len(shape) == 1 else out.reshape((4, -1))], n):
         return None
-    q = object.__new__(_q.Quaternion)
-    q.a, q.b, q.c, q.d, q.symbolic = out[0], out[1], out[2], out[3], False
-    return q
+    return _q.Quaternion._new(out[0], out[1], out[2], out[3], False)
 
 
 def axis_angle_to_matrix(axis, angle) -> np.ndarray | None:
