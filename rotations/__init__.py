@@ -65,7 +65,9 @@ from .quaternion import Quaternion, slerp
 if _backend.COMPILED:  # the optional extra: loops compiled from the kernels of the modules above
     try:
         from . import _compiled
-    except ImportError as exc:
+    except ModuleNotFoundError as exc:
+        if exc.name not in ("numba", "llvmlite"):
+            raise
         raise ImportError(
             "ROTATIONS_COMPILED=1 needs numba (pip install numba; in the repository, "
             "pip install -e '.[compiled]')"

@@ -2,31 +2,31 @@
 
 Off by default: ``ROTATIONS_COMPILED=1`` in the environment, when rotations is imported,
 turns it on (it then needs numba: ``pip install -e ".[compiled]"`` in the repository). The
-numpy kernels stay the default and the reference; the tests run both and require the same
-bits.
+numpy kernels stay the default and the reference; the tests run both and compare them.
 
 What is compiled is the kernels themselves, ``_hamilton``, ``_matrix_entries``,
 ``_rotated``, ``_slerp`` and ``_rodrigues`` (the ones the catalogue proves), called element
 by element in a loop instead of once per block on arrays; so a product, a matrix, a rotated
-vector, a slerp or the matrix of an axis and angle costs no numpy calls. In compiled code
-their ``xp`` is one number at a time, computed as the numpy namespace computes it: the C
-library's sqrt, sin, atan2 and tan, and the cosine and sine from the tangent of the half
-angle.
+vector, a slerp or the matrix of an axis and angle costs no numpy arithmetic, only the
+allocation of its result. In compiled code their ``xp`` is one number at a time, computed
+as the numpy namespace computes it: the C library's sqrt, sin, atan2 and tan, and the
+cosine and sine from the tangent of the half angle.
 
-Only the common case is compiled: batches of one shape (for slerp, q0, q1 and t each a
-single one or a batch of that shape, the short way only, and not two single keys with a t
-of a block (32768) or more, where the numpy path, which finds their angle once instead of
-per item, is quicker; for an axis and angle, one angle, a Python float, may go with a batch
-of axes); for the product, finite results; for the
-others |q|² (or |axis|²) within the range that needs no rescaling; for a rotation, also
-components and vector entries that are 0 or within [2⁻¹²⁰, 2¹²⁰] in size, where no product
-in the kernel under- or overflows (the numpy path would otherwise rescale); for slerp, a
-finite t of at most 2⁵² in size. In compiled code ``_scaled`` is the in-range case alone:
-f = 1, and NaN for |x|² out of range, which the loop reports. Anything else is left to the
-numpy path, which computes it, or refuses it, exactly as without the extra: a broadcast, a
-list or another dtype (turned away before any loop runs), or a zero, huge or tiny
-quaternion, a vector entry outside the range, an overflow, a t out of range (the loop
-reports failure).
+Only the common case is compiled: float64 arrays of one shape (for slerp, q0, q1 and t
+each a single one, Python floats, or a batch of that shape, the short way only, and not two
+single keys with a t of a block (32768) or more, where the numpy path, which finds their
+angle once instead of per item, is quicker; for an axis and angle, one Python float angle
+may go with a batch of axes). Then, for the product, finite results; for the others, |q|²
+(or |axis|²) within the range that needs no rescaling; for a rotation, also components and
+vector entries that are 0 or within [2⁻¹²⁰, 2¹²⁰] in size, where no product in the kernel
+under- or overflows (the numpy path would otherwise rescale); for slerp, a finite t of at
+most 2⁵² in size. In compiled code ``_scaled`` is the in-range case alone: f = 1, and NaN
+for |x|² out of range, which the loop reports. Anything else goes to the numpy path, with
+the same results and errors as without the extra: other broadcasts, lists, other dtypes
+(turned away before any loop runs), or, found by the loop, which has then computed the
+whole batch once for nothing, a non-finite product, a zero, huge or tiny quaternion or axis,
+a vector entry outside the range, a t out of range. (Where the numpy path rescales a
+rotation and computes it again, the second computation may run in the loop.)
 
 The values are the same to the bit (for slerp and an axis and angle, where numpy's float64
 sin, arctan2 and tan are the C library's, as on the x86-64 machine without AVX-512 that the
@@ -35,10 +35,11 @@ tests then allow 4 ulps); the memory layout of a result is not promised (the com
 a product are the rows of one C array here, while the numpy path's layout varies with the
 batch size).
 
-The loops are compiled in each process at their first call (0.3 to 0.8 s each in the last
-run of ``benchmarks/run.py``), and again at the first call with another kind of array (strided or
-read-only); not cached on disk: numba's cache would not see a change in the kernels of
-``quaternion.py`` that it compiled into them.
+The loops are compiled in each process at their first call (0.5 to 1.4 s each in the last
+run of ``benchmarks/run.py``), and again at the first call with another kind of array
+(strided or read-only) or another mix of single and batch inputs; not cached on disk:
+numba's cache would not see a change in the kernels of ``quaternion.py``, ``axis_angle.py``
+and ``_backend.py`` that it compiled into them.
 """
 
 from __future__ import annotations

@@ -69,7 +69,7 @@ def axis_angle_to_matrix(axis: ArrayLike, angle: ArrayLike):
     w, theta = finite_floats(axis, 3), finite_float(angle)
     if w is not None and theta is not None:  # one turn: Python floats
         return np.array(_rodrigues(PY, *w, theta)).reshape(3, 3)
-    if _quaternion._fast is not None:  # the compiled loop, where it applies (else None)
+    if _quaternion._fast is not None:  # the extra's loop: None where it does not apply
         out = _quaternion._fast.axis_angle_to_matrix(axis, angle)
         if out is not None:
             return out

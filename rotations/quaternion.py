@@ -261,7 +261,7 @@ class Quaternion:
             return q
         if not isinstance(other, Quaternion):
             return self._scaled(other)
-        if _fast is not None:  # the compiled loop, where it applies (else None)
+        if _fast is not None:  # the extra's loop: None where it does not apply
             prod = _fast.product(self, other)
             if prod is not None:
                 return prod
@@ -549,7 +549,7 @@ class Quaternion:
             return assemble(_rows(_matrix_entries(SP, *self.components())), True)
         if self.shape == ():  # numpy scalars or 0-d arrays
             return np.array(_matrix_entries(PY, *self.components())).reshape(3, 3)
-        if _fast is not None:  # the compiled loop, where it applies (else None)
+        if _fast is not None:  # the extra's loop: None where it does not apply
             out = _fast.to_matrix(self)
             if out is not None:
                 return out
@@ -604,7 +604,7 @@ class Quaternion:
             if x is not None:  # one rotation of one vector: Python floats
                 r = _rotated(PY, *self.components(), *x)
                 return np.array(r), _plain(*self.components(), r)
-        elif _fast is not None:  # the compiled loop, where it applies (else None)
+        elif _fast is not None:  # the extra's loop: None where it does not apply
             out = _fast.rotate(self, v)
             if out is not None:
                 return out, True
@@ -950,7 +950,7 @@ def slerp(q0: Quaternion, q1: Quaternion, t: ArrayLike, shortest: bool = True) -
         if abs(tt) > _T_MAX:
             _t_too_large()
         return Quaternion._new(*kernel(PY, *q0.components(), *q1.components(), tt), False)
-    if _fast is not None and shortest:  # the compiled loop, where it applies (else None)
+    if _fast is not None and shortest:  # the extra's loop: None where it does not apply
         out = _fast.slerp(q0, q1, t)
         if out is not None:
             return out

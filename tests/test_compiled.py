@@ -1,6 +1,7 @@
 """The compiled loops (rotations._compiled, the optional extra) against the numpy kernels:
-the same bits where they apply, and where they do not the numpy path, with the same
-result or the same error."""
+the same bits (or the same error) with the extra on as on the numpy path, whether the loops
+compute a batch or hand it to the numpy path; the tests of ordinary batches check that the
+loops do compute them."""
 
 import math
 import os
@@ -30,7 +31,18 @@ OPS = {
     "to_matrix": lambda q, p, v: q.to_matrix(),
     "rotate": lambda q, p, v: q.rotate(v),
     "slerp": lambda q, p, v: slerp(q, p, v[..., 0]).to_array(),  # t outside [0, 1] too
+    "slerp at one t": lambda q, p, v: slerp(q, p, 0.7).to_array(),
     "axis-angle": lambda q, p, v: axis_angle_to_matrix(v, angles(q)),
+}
+
+# each operation's loop called directly: None where it hands the batch to the numpy path
+TAKEN = {
+    "product": lambda q, p, v: _compiled.product(q, p),
+    "to_matrix": lambda q, p, v: _compiled.to_matrix(q),
+    "rotate": lambda q, p, v: _compiled.rotate(q, v),
+    "slerp": lambda q, p, v: _compiled.slerp(q, p, v[..., 0]),
+    "slerp at one t": lambda q, p, v: _compiled.slerp(q, p, 0.7),
+    "axis-angle": lambda q, p, v: _compiled.axis_angle_to_matrix(v, angles(q)),
 }
 
 
@@ -66,7 +78,7 @@ def assert_same(op, q, p, v):
     numpy_path, compiled = both(op, q, p, v)
     if isinstance(numpy_path, str):
         assert compiled == numpy_path
-    elif op in ("slerp", "axis-angle") and not LIBM:
+    elif op in ("slerp", "slerp at one t", "axis-angle") and not LIBM:
         assert compiled.shape == numpy_path.shape
         np.testing.assert_array_max_ulp(compiled, numpy_path, maxulp=4)
     else:
@@ -91,17 +103,19 @@ def test_random_batches_give_the_same_bits(op, shape):
 @pytest.mark.parametrize("threads", [2, 3, 4])
 @pytest.mark.parametrize("hard", [None, "tiny q", "zero q"])
 def test_a_batch_shared_among_threads(op, threads, hard, monkeypatch):
-    """Long enough for up to four worker threads, whatever the machine has; a hard row
-    first, last, and at the bounds of the threads' parts."""
+    """Long enough to be split into up to four parts (computed by the worker pool, whatever
+    its size); a hard row first, last, and at the bounds of the parts."""
     monkeypatch.setattr(backend, "THREADS", threads)
     n = 4 * 2 * backend.BLOCK + 5
     rng = np.random.default_rng(SEED)
     q = rng.normal(size=(n, 4))
     if hard is not None:
-        for k in [0, n // 4, n // 3, n // 2, n // 2 - 1, 3 * n // 4, n - 1]:
+        for k in [0, n // 4, n // 3, n // 2, n // 2 - 1, 2 * n // 3, 3 * n // 4, n - 1]:
             q[k] = [1e-200, 0.0, 3e-201, 0.0] if hard == "tiny q" else 0.0
-    p = batch(rng.normal(size=(n, 4)))
-    assert_same(op, batch(q), p, rng.normal(size=(n, 3)))
+    p, v = batch(rng.normal(size=(n, 4))), rng.normal(size=(n, 3))
+    if hard is None:
+        assert TAKEN[op](batch(q), p, v) is not None
+    assert_same(op, batch(q), p, v)
 
 
 @pytest.mark.parametrize("op", OPS)
@@ -121,12 +135,9 @@ def test_the_compiled_loops_are_taken():
     rng = np.random.default_rng(SEED)
     for shape in [(50,), (5, 10)]:
         q, p = batch(rng.normal(size=(*shape, 4))), batch(rng.normal(size=(*shape, 4)))
-        assert _compiled.product(q, p) is not None
-        assert _compiled.to_matrix(q) is not None
-        assert _compiled.rotate(q, rng.normal(size=(*shape, 3))) is not None
-        assert _compiled.slerp(q, p, rng.normal(size=shape)) is not None
-        assert _compiled.axis_angle_to_matrix(rng.normal(size=(*shape, 3)), q.a) is not None
-    assert _compiled.rotate(q, [[1.0, 2.0, 3.0]] * 50) is None  # a list: the numpy path
+        for op in OPS:
+            assert TAKEN[op](q, p, rng.normal(size=(*shape, 3))) is not None
+    assert _compiled.rotate(q, np.ones((5, 10, 3)).tolist()) is None  # a list: the numpy path
 
 
 def test_axis_angle_with_one_angle_or_a_broadcast():
@@ -183,8 +194,8 @@ HARD = {
 @pytest.mark.parametrize("op", OPS)
 @pytest.mark.parametrize("case", HARD, ids=list(HARD))
 def test_hard_input_gives_what_the_numpy_path_gives(op, case):
-    """One hard row among ordinary ones: the loop gives up and the numpy path computes (or
-    refuses) the batch, with the same result or message."""
+    """One hard row among ordinary ones: the same result or message as the numpy path,
+    whether the loop computes the batch (the row is in its range) or hands it over."""
     rng = np.random.default_rng(SEED)
     q = rng.normal(size=(9, 4))
     v = rng.normal(size=(9, 3))
@@ -209,16 +220,24 @@ def test_single_quaternions_and_unpickled_arrays():
         assert_same(op, q, q, x[:, 1:])
 
 
-def test_broadcasts_and_strided_components():
+def test_broadcasts_strided_and_read_only_components():
     rng = np.random.default_rng(SEED)
     q, p = batch(rng.normal(size=(5, 1, 4))), batch(rng.normal(size=(1, 4, 4)))
     assert_same("product", q, p, None)  # a broadcast: the numpy path
     assert_same("rotate", q, p, rng.normal(size=(5, 4, 3)))
-    long = batch(rng.normal(size=(40, 4)))
+    long = batch(rng.normal(size=(42, 4)))
     strided = long[::3]  # components that are strided views
     assert not strided.a.flags.c_contiguous
+    v = rng.normal(size=(14, 6))[:, ::2]
     for op in OPS:
-        assert_same(op, strided, long[1::3], rng.normal(size=(14, 6))[:, ::2])
+        assert TAKEN[op](strided, long[1::3], v) is not None
+        assert_same(op, strided, long[1::3], v)
+    frozen = batch(rng.normal(size=(14, 4)))  # read-only components and vectors
+    for x in (frozen.a, frozen.b, frozen.c, frozen.d, v):
+        x.flags.writeable = False
+    for op in OPS:
+        assert TAKEN[op](frozen, long[1::3], v) is not None
+        assert_same(op, frozen, long[1::3], v)
 
 
 finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
@@ -256,8 +275,8 @@ def test_switched_on_and_checked_at_import():
 
 
 def test_the_same_tests_pass_compiled():
-    """The library's doctests and the suite (but the book, the site and the planted
-    mutants of the numpy kernels), run again with the compiled loops."""
+    """The library's doctests and the suite (but the book, the site, JupyterLab, the planted
+    mutants of the numpy kernels and this file), run again with the compiled loops."""
     skip = ["book", "site", "lab", "mutants", "compiled"]
     done = subprocess.run(
         [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-x", "rotations",

@@ -7,8 +7,8 @@ integers) and decided by one of these methods:
     A polynomial identity: every residual expands to 0.
 ``cancel``
     A rational identity: every residual, brought over one denominator (``together``), has
-    a numerator that expands to 0, so it is 0 wherever its denominators are not (for one
-    that is not 0, ``cancel`` says what is left).
+    a numerator that expands to 0 (failing that, it is cancelled, ``cancel``, which then
+    must give 0, or says what is left), so it is 0 wherever its denominators are not.
 ``groebner``
     An identity that holds on a variety, such as unit quaternions: the numerator :math:`N`
     of every residual lies in the ideal of the relations :math:`g_i` (for example
