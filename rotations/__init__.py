@@ -29,12 +29,13 @@ of ``nearest_rotation``.
 numpy is the default and the reference. The optional extra ``compiled`` (numba: ``pip
 install -e ".[compiled]"`` in the repository) compiles the very kernels of the product,
 ``to_matrix``, ``rotate``, ``slerp`` and ``axis_angle_to_matrix`` into loops: with
-``ROTATIONS_COMPILED=1`` in the environment when rotations is imported, float batches of
-one shape run there, with the same values to the bit (for the last two, where numpy's
-float64 sin, arctan2 and tan are the C library's; the memory layout of a result, such as
-whether a product's components are rows of one array, is not promised: it already varies
-with the batch size), and anything else (a broadcast, magnitudes outside the loops' range,
-an error: see ``rotations._compiled``) takes the numpy path.
+``ROTATIONS_COMPILED=1`` in the environment when rotations is imported, float64 batches
+of one shape run there (for the last two, single keys, one float t or one float angle may
+go with a batch), with the same values to the bit (for the last two, where numpy's float64
+sin, arctan2 and tan are the C library's; the memory layout of a result, such as whether a
+product's components are rows of one array, is not promised: it already varies with the
+batch size), and anything else (other broadcasts, magnitudes outside the loops' range, an
+error: see ``rotations._compiled``) takes the numpy path.
 
 >>> import rotations as rot
 >>> I, J, K = rot.Quaternion(0, 1, 0, 0), rot.Quaternion(0, 0, 1, 0), rot.Quaternion(0, 0, 0, 1)
