@@ -270,7 +270,7 @@ def _same(arrays: list) -> bool:
     return bool(shape)
 
 
-_F64 = np.dtype(float)
+_F64 = _backend._F64  # float64 (an array's dtype is this object, unless unpickled)
 _SHARED = 4 * _backend.BLOCK  # the least batch the threads share (2 BLOCK items each)
 
 
