@@ -245,6 +245,22 @@ def test_a_tampered_certificate_fails():
     assert "square root" in tampered(root, names=((s, y),))
 
 
+def test_the_verifier_multiplies_out_and_cancels_nothing():
+    """The re-check's arithmetic: over one denominator by products alone, exact numbers."""
+    assert _verify._zero(x / (x - y) - y / (x - y) - 1)  # holds wherever x != y
+    assert not _verify._zero(x**2 - x) and not _verify._zero(1 / x - 1 / y)
+    never = sp.Pow(sp.Add(x, -x, evaluate=False), -1, evaluate=False)  # 1 / (x - x)
+    # 0 / (x - x): a denominator that is zero proves nothing
+    assert not _verify._equal(sp.Mul(0, never, evaluate=False), 0)
+    assert not _verify._combination(x / 2, [x], [sp.Float(0.5)])  # floats are not exact
+    assert not _verify._combination(x, [1 / y], [x * y])  # a cofactor must be a polynomial
+    assert _verify._combination(x, [sp.Rational(1, 2)], [2 * x])
+    # a function or a root is one variable however its argument is written
+    assert _verify._equal(sp.sqrt((a - b) ** 2) + 1, 1 + sp.sqrt(a**2 - 2 * a * b + b**2))
+    assert _verify._same(sp.sin(x * (1 - y / x)), sp.sin(x) * sp.cos(y) - sp.cos(x) * sp.sin(y))
+    assert not _verify._same(sp.sin(x + y), sp.sin(x) + sp.sin(y))
+
+
 def test_catalogue_certificates_are_checked(monkeypatch):
     # a lift that hands out wrong cofactors: the proof is reported as unproduced, not proven
     monkeypatch.setattr(

@@ -10,11 +10,12 @@ the relations :math:`S^2 + C^2 - 1` (with :math:`S = \sin x`, :math:`C = \cos x`
 :math:`s^2 - B` (with :math:`s = \sqrt B`). The cofactors :math:`c_i` are the
 *certificate*: whoever doubts the proof multiplies out :math:`\sum_i c_i g_i` and compares
 it with :math:`N`. Nothing else is needed, which is the point: this module imports no
-Gröbner code and none of the code that found the cofactors. It multiplies out with
-sympy's sparse polynomials over the rationals (and ``sympy.expand``
-with ``trig=True``, to tie a residual to its algebraic form: it expands sines and
-cosines of sums and multiples), ``together`` and ``fraction`` (to put a rational
-expression over one denominator), and substitution.
+Gröbner code and none of the code that found the cofactors. Its arithmetic is
+multiplication with sympy's sparse polynomials over the rationals: a rational expression
+goes over one denominator by products alone, with nothing cancelled and no gcd taken
+(:func:`_fractions`), and two of them are equal when their cross products are. Besides
+that it uses substitution and ``sympy.expand_trig`` (to tie a residual to its algebraic
+form: it expands sines and cosines of sums and multiples).
 
 Given the claim itself (what the identity's build returns, run again), the check first
 makes sure that the certificate is about it: the same residuals and the same assumptions.
@@ -31,6 +32,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+from sympy.functions.elementary.trigonometric import TrigonometricFunction
+from sympy.polys.rings import PolyRing
 
 
 @dataclass(frozen=True)
@@ -86,41 +89,105 @@ class Certificate:
         return sum(len(sp.Add.make_args(c)) for e in self.entries for c in e.cofactors if c != 0)
 
 
+def _variables(e, found: dict) -> None:
+    """The atoms of ``e`` that are not sums, products, integer powers or numbers."""
+    if e.is_Number:
+        return
+    if e.is_Add or e.is_Mul:
+        for a in e.args:
+            _variables(a, found)
+    elif e.is_Pow and e.exp.is_Integer:
+        _variables(e.base, found)
+    elif e not in found:  # one variable however its arguments are written: √((a-c)²), √(a²-2ac+c²)
+        found[e] = e.func(*(sp.expand(a) for a in e.args)) if e.args else e
+
+
+def _fractions(exprs) -> list:
+    """Each expression as ``(numerator, denominator)``, sparse polynomials over QQ of one
+    ring, by multiplying out alone: a sum over different denominators goes over their
+    product, and nothing is cancelled (no gcd is taken).
+
+    Every atom that is not a sum, a product, an integer power or a rational number (a
+    symbol, a function, ``pi``, a square root) is a variable, which is sound: what holds
+    for every value of a variable holds for the value of the atom. A float raises
+    ``ValueError``.
+    """
+    exprs = [sp.sympify(e) for e in exprs]
+    found: dict = {}
+    for e in exprs:
+        _variables(e, found)
+    forms = list(dict.fromkeys(found.values()))
+    ring = PolyRing([sp.Dummy() for _ in forms] or [sp.Dummy()], sp.QQ)
+    variable = {e: ring.gens[forms.index(form)] for e, form in found.items()}
+
+    def over_one(e):
+        if e.is_Number:
+            if not e.is_Rational:
+                raise ValueError(f"not an exact number: {e}")
+            return ring(sp.QQ(e.p, e.q)), ring.one
+        if e.is_Add or e.is_Mul:
+            n, d = (ring.zero if e.is_Add else ring.one), ring.one
+            for a in e.args:
+                an, ad = over_one(a)
+                if e.is_Mul:
+                    n, d = n * an, d * ad
+                elif ad == d:
+                    n = n + an
+                else:
+                    n, d = n * ad + an * d, d * ad
+            return n, d
+        if e.is_Pow and e.exp.is_Integer:
+            bn, bd = over_one(e.base)
+            k = int(e.exp)
+            return (bn**k, bd**k) if k >= 0 else (bd**-k, bn**-k)
+        return variable[e], ring.one
+
+    return [over_one(e) for e in exprs]
+
+
+def _equal(x, y) -> bool:
+    """``x == y`` as rational functions: ``nx * dy == ny * dx``, with no zero denominator."""
+    try:
+        (nx, dx), (ny, dy) = _fractions([x, y])
+    except ValueError:
+        return False
+    return bool(dx) and bool(dy) and nx * dy == ny * dx
+
+
 def _zero(e) -> bool:
-    """True when the rational expression ``e`` is identically zero (over one denominator)."""
-    if e == 0:
-        return True
-    if not any(p.exp.is_negative for p in e.atoms(sp.Pow)):
-        return sp.expand(e) == 0  # a polynomial in its atoms
-    num, _ = sp.fraction(sp.together(e))  # e = num / den as rational functions
-    return sp.expand(num) == 0
+    """True when the rational expression ``e`` is identically zero."""
+    return e == 0 or _equal(e, 0)
+
+
+def _trig_expanded(x):
+    """Sines and cosines of sums and multiples expanded (their arguments expanded first, so
+    that ``sin(Ω(1 - u/Ω))`` is seen as ``sin(Ω - u)``)."""
+    x = x.replace(
+        lambda f: isinstance(f, TrigonometricFunction), lambda f: f.func(sp.expand(f.args[0]))
+    )
+    return sp.expand_trig(x)
 
 
 def _same(x, y) -> bool:
     """``x`` and ``y`` are the same function once sines and cosines are expanded."""
-    return _zero(sp.expand(x, trig=True) - sp.expand(y, trig=True))
+    return _equal(_trig_expanded(x), _trig_expanded(y))
 
 
 def _combination(numerator, cofactors, relations) -> bool:
     """``numerator == sum(c * g)``, multiplied out as sparse polynomials over QQ.
 
     Every symbol or other atom (a function, ``pi``) is a variable; the products and the sum
-    are exact. (This is ``expand``, done on dictionaries of monomials, which is much faster
-    than on expression trees.)
+    are exact, and every term must be a polynomial (no denominator).
     """
-    from sympy.polys.polytools import parallel_poly_from_expr
-    from sympy.polys.rings import PolyRing
-
-    exprs = [sp.sympify(e) for e in (numerator, *cofactors, *relations)]
-    if all(e.is_number for e in exprs):
-        total = sum((c * g for c, g in zip(cofactors, relations, strict=True)), sp.S.Zero)
-        return sp.expand(numerator - total) == 0
-    polys, opt = parallel_poly_from_expr(exprs, domain=sp.QQ)
-    ring = PolyRing([sp.Dummy() for _ in opt.gens], sp.QQ)
-    N, *rest = (ring.from_dict(p.rep.to_dict()) for p in polys)
+    try:
+        polys = _fractions([numerator, *cofactors, *relations])
+    except ValueError:
+        return False
+    if any(d != 1 for _, d in polys):
+        return False
+    N, *rest = (n for n, _ in polys)
     C, G = rest[: len(cofactors)], rest[len(cofactors) :]
-    total = sum((c * g for c, g in zip(C, G, strict=True)), ring.zero)
-    return total == N
+    return sum((c * g for c, g in zip(C, G, strict=True)), N.ring.zero) == N
 
 
 def _flat(x, relation: bool = False) -> list:
