@@ -366,3 +366,61 @@ def test_report_with_certificates():
     assert not bad.holds and "✘ **FAILED: a step**" in bad._repr_markdown_()
     with pytest.raises(ValueError, match="one certificate status per result"):
         proofs.Report([pairs[0][0]], [])
+
+
+# --- results decided once by the book's build -----------------------------------------------
+
+from dataclasses import replace  # noqa: E402
+
+from rotations.proofs import _store  # noqa: E402
+
+
+def test_stored_results_are_read_by_the_code_that_stored_them(tmp_path, monkeypatch):
+    path = tmp_path / "results.pickle"
+    pairs = [proofs.certify("2.2-unit-is-rotation"), proofs.certify("2.2-p1-norm")]
+    # doctored, so that a result read from the file cannot pass for one decided again
+    marked = [(replace(r, detail="from the file"), s) for r, s in pairs]
+    _store.save(path, marked)
+    assert proofs.check("2.2-unit-is-rotation").detail == ""  # no variable: nothing is read
+    monkeypatch.setenv(_store.VARIABLE, str(path))
+    assert proofs.check("2.2-unit-is-rotation").detail == "from the file"
+    assert proofs.check("2.2-unit-is-rotation").certificate is None  # kept out of the file
+    assert proofs.certify("2.2-p1-norm") == marked[1]
+    assert proofs.report("2.2-p1-norm")[0].detail == "from the file"
+    # an identity that is not in the file is decided
+    assert proofs.check("2.2-p3-conjugate-of-product").holds
+    assert proofs.check("2.2-p3-conjugate-of-product").detail == ""
+    # a stored failure stays a failure
+    _store.save(path, [(replace(pairs[1][0], holds=False, detail="failed"), "none needed")])
+    assert not proofs.report("2.2-p1-norm").holds
+
+
+def test_results_of_other_code_are_not_read(tmp_path, monkeypatch):
+    import pickle
+
+    path = tmp_path / "results.pickle"
+    r, status = proofs.certify("2.2-p1-norm")
+    monkeypatch.setenv(_store.VARIABLE, str(path))
+    for content in (
+        pickle.dumps({"key": "other code", "results": {r.id: (replace(r, detail="x"), status)}}),
+        b"not a pickle",
+    ):
+        path.write_bytes(content)
+        assert proofs.check("2.2-p1-norm").detail == ""
+    path.unlink()
+    assert proofs.check("2.2-p1-norm").detail == ""
+
+
+def test_the_key_changes_with_the_source_and_the_settings(tmp_path, monkeypatch):
+    import shutil
+
+    package = tmp_path / "rotations"
+    shutil.copytree(_store._PACKAGE, package, ignore=shutil.ignore_patterns("__pycache__"))
+    key = _store.code_key(package)
+    assert key == _store.code_key(package) and key == _store.code_key()
+    kernel = package / "quaternion.py"
+    kernel.write_text(kernel.read_text().replace("a1 * b2", "a1 * -b2", 1))
+    assert _store.code_key(package) != key  # a planted sign error decides everything again
+    monkeypatch.setenv("ROTATIONS_THREADS", "7")
+    monkeypatch.setenv(_store.VARIABLE, "elsewhere")  # where the file is does not count
+    assert _store.code_key() != key

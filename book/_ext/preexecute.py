@@ -8,11 +8,17 @@ fails here is not cached: the build executes it again and fails there, with its 
 Each chapter runs with the kernel client of kernel_client.py, whose waits cannot oversleep a
 reply that has arrived.
 
+Every chapter shows proofs of the catalogue, and the proof catalogue shows them all. So the
+whole catalogue is decided first, once, on all cores (with its certificates re-checked), into
+a file next to the cache that the chapters' kernels read (rotations.proofs._store): only the
+code that decided a result reads it, so a change to the library decides everything again.
+
 Usage: python book/_ext/preexecute.py [CACHE_DIR]   (default: _build/.jupyter_cache)
 """
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -64,10 +70,28 @@ def chapters() -> list[Path]:
     return [p for p in paths if p.read_text().startswith("---\njupytext:")]
 
 
+def store_path(cache_dir: str) -> Path:
+    """The file of the catalogue's results, next to the cache: an absolute path, since each
+    kernel runs in its chapter's folder."""
+    return Path(cache_dir).resolve().parent / "proof-results.pickle"
+
+
+def decide_once(store: Path) -> None:
+    """Decide the catalogue unless ``store`` holds this code's results; the kernels that run
+    the chapters inherit the variable that names it."""
+    from rotations import proofs
+    from rotations.proofs import _store
+
+    os.environ[_store.VARIABLE] = str(store)
+    if len(_store.stored()) < len(proofs.catalogue()):
+        _store.save(store, proofs.certify_all(processes=os.cpu_count()))
+
+
 def main(cache_dir: str) -> int:
     config = yaml.safe_load((ROOT / "_config.yml").read_text())
     timeout = config.get("execute", {}).get("timeout", 300)
     Path(cache_dir).mkdir(parents=True, exist_ok=True)
+    decide_once(store_path(cache_dir))
     cache = get_cache(cache_dir)
     for path in chapters():
         cache.add_nb_to_project(str(path), read_data=READER)

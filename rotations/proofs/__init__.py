@@ -13,6 +13,9 @@ certificates that re-check every ``groebner`` and ``trig`` proof by expansion al
 >>> result.holds, result.method
 (True, 'expand')
 
+The book's build decides the catalogue once and its pages read the results, only when
+the library's code is the same (``rotations.proofs._store``).
+
 Run ``python -m rotations.proofs`` for the whole catalogue, and
 ``python -m rotations.proofs --verify-certificates`` to re-check the certificates.
 
@@ -59,7 +62,7 @@ from __future__ import annotations
 
 import multiprocessing
 
-from . import _verify, beyond, part3, sec1_1, sec1_2, sec2_1, sec2_2, sec2_3  # noqa: F401  (registers them)
+from . import _store, _verify, beyond, part3, sec1_1, sec1_2, sec2_1, sec2_2, sec2_3  # noqa: F401  (registers them)
 from ._core import (
     SECTIONS,
     Goal,
@@ -113,8 +116,13 @@ def catalogue(section: str | None = None) -> list[Identity]:
 
 
 def check(id: str) -> Result:
-    """Decide the identity ``id``; returns a :class:`Result` with ``.holds``."""
-    return _check(id)
+    """Decide the identity ``id``; returns a :class:`Result` with ``.holds``.
+
+    Where the book's build has decided it already, with this very code, its result is read
+    instead (without its certificate: see ``rotations.proofs._store``).
+    """
+    hit = _store.stored().get(id)
+    return hit[0] if hit else _check(id)
 
 
 def certify(id: str) -> tuple[Result, str]:
@@ -129,7 +137,12 @@ def certify(id: str) -> tuple[Result, str]:
 
     >>> certify("2.2-unit-is-rotation")[1]
     're-verified'
+
+    Like :func:`check`, it reads what the book's build stored for this very code.
     """
+    hit = _store.stored().get(id)
+    if hit:
+        return hit
     result = _check(id)
     if result.method not in ("groebner", "trig"):
         return result, "none needed"
@@ -153,6 +166,8 @@ def _context():
 
 
 def _parallel(function, ids: list, processes: int | None) -> list:
+    if set(ids) <= _store.stored().keys():
+        processes = None  # everything is read: no worker to start
     if not processes or processes < 2 or len(ids) < 2:
         return [function(i) for i in ids]
     from concurrent.futures import ProcessPoolExecutor
