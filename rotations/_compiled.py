@@ -28,13 +28,6 @@ whole batch once for nothing, a non-finite product, a zero, huge or tiny quatern
 a vector entry outside the range, a t out of range. (Where the numpy path rescales a
 rotation and computes it again, the second computation may run in the loop.)
 
-A batch of one dimension whose components are still the rows of one array, as
-``Quaternion.from_array``, the constructor and these loops make them, goes to the product's
-loop as that one array (two arguments instead of eight, and no check of each: the array was
-checked when it was made, and a change in place shows in the result, which the loop checks);
-a component replaced since, or a pickled or deep copy (copies, not views of the array), is
-read component by component.
-
 The values are the same to the bit (for slerp and an axis and angle, where numpy's float64
 sin, arctan2 and tan are the C library's, as on the x86-64 machine without AVX-512 that the
 tests ran on; numpy's own loops for other processors may differ in the last bit, and the
@@ -170,12 +163,6 @@ def _product_loop(a1, b1, c1, d1, a2, b2, c2, d2, out, lo, hi) -> bool:
 
 
 @_loop
-def _product_rows(P, Q, out, lo, hi) -> bool:
-    """``_product_loop`` on the rows of ``P`` and ``Q``, (4, n) C arrays."""
-    return _product_loop(P[0], P[1], P[2], P[3], Q[0], Q[1], Q[2], Q[3], out, lo, hi)
-
-
-@_loop
 def _matrix_loop(a, b, c, d, out, lo, hi) -> bool:
     """``out``: the matrices' entries, flat, row by row."""
     a, b, c, d, out = a[lo:hi], b[lo:hi], c[lo:hi], d[lo:hi], out[9 * lo : 9 * hi]
@@ -287,31 +274,8 @@ _F64 = _backend._F64  # float64 (an array's dtype is this object, unless unpickl
 _SHARED = 4 * _backend.BLOCK  # the least batch the threads share (2 BLOCK items each)
 
 
-def _rows(q):
-    """The array ``(4, n)`` whose rows are q's components, if q was made so and still is
-    (views of it: an unpickled or deep-copied q holds copies, and is refused)."""
-    rows = getattr(q, "_rows", None)
-    if rows is not None:
-        R, a, b, c, d = rows
-        if a is q.a and b is q.b and c is q.c and d is q.d and a.base is R and R.ndim == 2:
-            return R
-    return None
-
-
 def product(q, p):
     """The products ``q p`` (a Quaternion), or None: the numpy path computes them."""
-    R, S = _rows(q), _rows(p)
-    if R is not None and S is not None and (shape := R.shape) == S.shape and shape[1] < _SHARED:
-        # one array each, checked when it was made: the fewest steps (Quaternion._of_rows
-        # written out, one call fewer)
-        out = np.empty(shape)
-        if not _product_rows(R, S, out, 0, shape[1]):
-            return None
-        prod = object.__new__(_q.Quaternion)
-        a, b, c, d = out[0], out[1], out[2], out[3]  # indexing: faster than unpacking
-        prod.a, prod.b, prod.c, prod.d, prod.symbolic = a, b, c, d, False
-        prod._rows = (out, a, b, c, d)
-        return prod
     ins = [q.a, q.b, q.c, q.d, p.a, p.b, p.c, p.d]
     if not _same(ins):
         return None
@@ -322,7 +286,11 @@ def product(q, p):
     else:
         flat = [x.reshape(-1) for x in ins]
         ok = _run(_product_loop, [*flat, out.reshape((4, -1))], len(flat[0]))
-    return _q.Quaternion._of_rows(out) if ok else None
+    if not ok:
+        return None
+    prod = object.__new__(_q.Quaternion)  # Quaternion._new, one call fewer
+    prod.a, prod.b, prod.c, prod.d, prod.symbolic = out[0], out[1], out[2], out[3], False
+    return prod
 
 
 def to_matrix(q) -> np.ndarray | None:
@@ -371,7 +339,7 @@ def slerp(q0, q1, t):
     n = out[0].size
     if not _run(_slerp_loop, [*ins, out if len(shape) == 1 else out.reshape((4, -1))], n):
         return None
-    return _q.Quaternion._of_rows(out)
+    return _q.Quaternion._new(out[0], out[1], out[2], out[3], False)
 
 
 def axis_angle_to_matrix(axis, angle) -> np.ndarray | None:

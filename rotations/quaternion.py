@@ -120,9 +120,7 @@ class Quaternion:
     Quaternion(1.0, 0.0, 0.0, 0.0)
     """
 
-    # _rows, where set, is (R, a, b, c, d): the components are the rows of the float64 C
-    # array R (4, n), which the compiled product reads whole (see _compiled.product)
-    __slots__ = ("a", "b", "c", "d", "symbolic", "_rows")
+    __slots__ = ("a", "b", "c", "d", "symbolic")
     __array_ufunc__ = None  # so that ndarray * Quaternion calls Quaternion.__rmul__
 
     def __init__(self, a: Any = 1, b: Any = 0, c: Any = 0, d: Any = 0):
@@ -154,11 +152,7 @@ class Quaternion:
                 a, b, c, d = (float(x) for x in arrs)
             else:
                 # copies: a later change to the caller's array must not change q
-                rows = np.empty((4, *shape))
-                for row, x in zip(rows, arrs, strict=True):
-                    row[...] = x
-                self._set_rows(rows)
-                return
+                a, b, c, d = (np.array(np.broadcast_to(x, shape)) for x in arrs)
         self.a, self.b, self.c, self.d = a, b, c, d
 
     @classmethod
@@ -167,18 +161,6 @@ class Quaternion:
         q = object.__new__(cls)
         q.a, q.b, q.c, q.d, q.symbolic = a, b, c, d, symbolic
         return q
-
-    @classmethod
-    def _of_rows(cls, rows: np.ndarray) -> Quaternion:
-        """Wrap a float64 C array ``(4, *shape)`` already checked: its rows are a, b, c, d."""
-        q = object.__new__(cls)
-        q.symbolic = False
-        q._set_rows(rows)
-        return q
-
-    def _set_rows(self, rows: np.ndarray) -> None:
-        a, b, c, d = rows[0], rows[1], rows[2], rows[3]  # made once: _rows holds these
-        self.a, self.b, self.c, self.d, self._rows = a, b, c, d, (rows, a, b, c, d)
 
     def _like(self, a, b, c, d) -> Quaternion:
         return Quaternion._new(a, b, c, d, self.symbolic)
@@ -204,7 +186,8 @@ class Quaternion:
         trailing_shape(x, (4,), "quaternion array")
         if x.ndim == 1:
             return cls._new(*x.tolist(), False)
-        return cls._of_rows(np.moveaxis(x, -1, 0).copy())  # a contiguous row per component
+        soa = np.moveaxis(x, -1, 0).copy()  # one contiguous array per component
+        return cls._new(soa[0], soa[1], soa[2], soa[3], False)
 
     def to_array(self) -> np.ndarray:
         """The components as an array ``(..., 4)`` ordered ``(a, b, c, d)``.

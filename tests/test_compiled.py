@@ -220,34 +220,6 @@ def test_single_quaternions_and_unpickled_arrays():
         assert_same(op, q, q, x[:, 1:])
 
 
-def test_the_product_reads_whole_rows_only_while_they_are_the_components():
-    """A batch made by from_array, the constructor or a compiled product keeps its
-    components as the rows of one array, which the product's loop reads whole; once they
-    are not (a component replaced, a pickled or deep copy), the product reads them one by
-    one. Every way gives the numpy path's bits or its error."""
-    import copy
-
-    rng = np.random.default_rng(SEED)
-    x, y = rng.normal(size=(2, 12, 4))
-    q, p = batch(x), batch(y)
-    made = [q, Quaternion(*x.T), _compiled.product(q, p), copy.copy(q)]
-    assert all(_compiled._rows(r) is not None for r in made)
-    for r in made:
-        assert_same("product", r, p, None)
-    moved = batch(x)
-    moved.a = moved.b.copy()
-    gone = [moved, pickle.loads(pickle.dumps(q)), copy.deepcopy(q), batch(x[None])]
-    assert all(_compiled._rows(r) is None for r in gone)  # the last: a batch (1, 12)
-    for r in gone:
-        partner = p if r.shape == p.shape else batch(y[None])
-        assert _compiled.product(r, partner) is not None  # the loop of components
-        assert_same("product", r, partner, None)
-    changed = batch(x)  # a change in place is a change of the rows too
-    changed.b[3] = 1e300
-    assert_same("product", changed, changed, None)  # an overflow: the numpy path's error
-    assert "overflow" in both("product", changed, changed, None)[1]
-
-
 def test_broadcasts_strided_and_read_only_components():
     rng = np.random.default_rng(SEED)
     q, p = batch(rng.normal(size=(5, 1, 4))), batch(rng.normal(size=(1, 4, 4)))
