@@ -227,7 +227,7 @@ def test_a_tampered_certificate_fails():
     bad = replace(e, cofactors=(e.cofactors[0] + 1,))
     assert "combination" in tampered(cert, entries=(bad, *cert.entries[1:]))
     bad = replace(e, residual=e.residual + 1)
-    assert "algebraic form" in tampered(cert, entries=(bad, *cert.entries[1:]))
+    assert "not the residual" in tampered(cert, entries=(bad, *cert.entries[1:]))
     bad = replace(e, denominator=e.denominator * 2)
     assert "denominator" in tampered(cert, entries=(bad, *cert.entries[1:]))
     assert "not assumption" in tampered(cert, relations=(q.a**2 - 1,))  # a relation made up
@@ -243,6 +243,72 @@ def test_a_tampered_certificate_fails():
     s = root.kinds[0][1]
     assert tampered(root, relations=(s**2 - y - 1,)) != ""
     assert "square root" in tampered(root, names=((s, y),))
+
+
+def forged(method, assuming, names, relations, kinds, entries):
+    return _verify.Certificate(method, assuming, (), names, relations, kinds, entries)
+
+
+def test_forged_certificates_of_false_claims_fail():
+    """Certificates made up for false claims, each exploiting a step a checker could skip."""
+    U = a**2 + b**2 - 1
+    R = a + b - 7  # false on the unit circle
+    S, C, s = sp.Dummy("S"), sp.Dummy("C"), sp.Dummy("s")
+    zero = (a + b) ** 2 - a**2 - 2 * a * b - b**2  # 0, not written as 0
+    cases = {
+        # an assumed relation divided by a non-polynomial: g = 1 passes as U times 1/U
+        "assumption 0 times a polynomial": forged(
+            "groebner",
+            (U,),
+            (),
+            (sp.S.One,),
+            (("assumed", 0, 1 / U),),
+            (_verify.Entry(R, R, R, sp.S.One, (R,)),),
+        ),
+        # the entry's denominator a - b vanishes where the assumption a = b holds
+        "not the residual": forged(
+            "groebner",
+            (a - b,),
+            (),
+            (a - b,),
+            (("assumed", 0, 1),),
+            (_verify.Entry(sp.S.One, 1, a - b, a - b + zero, (sp.S.One,)),),
+        ),
+        # names belong to trig proofs: b named a turns b² - 1 into the assumption a² - 1
+        "named variables": forged(
+            "groebner",
+            (a**2 - 1,),
+            ((b, a),),
+            (b**2 - 1,),
+            (("assumed", 0, 1),),
+            (_verify.Entry(b**2 - 1, b**2 - 1, b**2 - 1, sp.S.One, (sp.S.One,)),),
+        ),
+        # a root of 1/h, h = 0 written otherwise: 1 enters the ideal
+        "s² - B": forged(
+            "trig",
+            (),
+            ((S, sp.sin(x)), (C, sp.cos(x)), (s, sp.sqrt(1 / zero.subs(b, x)))),
+            (s**2 * (S**2 + C**2 - 1) - 1, S**2 + C**2 - 1),
+            (("root", s), ("pythagoras", S, C)),
+            (_verify.Entry(sp.sin(x), S, S, sp.S.One, (-S, S * s**2)),),
+        ),
+    }
+    for why, cert in cases.items():
+        claim = ([e.residual for e in cert.entries], list(cert.assuming), None)
+        assert why in _verify.verify(cert, claim), why
+    A, B = sp.symbols("A B", commutative=False)
+    assert not _verify._zero(A * B - B * A)  # noncommuting symbols are not polynomial variables
+    inverted = 1 / (y + 1 / zero)  # 1 / (y + 1/0): a zero denominator, inverted
+    assert not _verify._equal(x + inverted, x)
+    assert not _verify._equal(sp.sin(sp.Float(0.5) * x), sp.sin(sp.Float(0.5) * x) + 0)
+
+
+def test_atoms_with_arguments_that_are_not_expressions():
+    f = sp.Function("f")
+    for atom in (sp.Derivative(f(x), x), sp.Integral(f(x), (x, 0, 1))):
+        r = rot.proofs.prove(atom * a, atom, assuming=[a - 1])
+        assert r.holds and _verify.verify(r.certificate) == ""
+    assert _verify._same(sp.sinh(x * (1 + y)), sp.sinh(x + x * y))
 
 
 def test_the_verifier_multiplies_out_and_cancels_nothing():

@@ -6,7 +6,7 @@ sympy symbols and decides the difference with a decision procedure: ``expand``,
 relations, such as :math:`|q|^2 - 1`), ``trig`` (``expand_trig`` and the Pythagorean
 identity, then as ``groebner``) or ``exact``. See ``rotations.proofs._core`` for what each
 method decides and what the checker refuses, and ``rotations.proofs._verify`` for the
-certificates that re-check every ``groebner`` and ``trig`` proof by expansion alone.
+certificates that re-check every ``groebner`` and ``trig`` proof by polynomial arithmetic alone.
 
 >>> from rotations.proofs import check
 >>> result = check("2.2-p5-associativity")

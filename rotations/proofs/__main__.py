@@ -36,7 +36,7 @@ def main(argv: list[str] | None = None) -> int:
     )  # fmt: skip
     parser.add_argument(
         "--verify-certificates", action="store_true",
-        help="re-check the certificate of every groebner and trig proof by expansion alone",
+        help="re-check the certificate of every groebner and trig proof by polynomial arithmetic",
     )  # fmt: skip
     parser.add_argument(
         "--processes", type=int, default=os.cpu_count() or 1,

@@ -25,7 +25,7 @@ integers) and decided by one of these methods:
 
 The cofactors of a ``groebner`` or ``trig`` proof are kept as its
 :class:`~rotations.proofs._verify.Certificate`, which
-:func:`~rotations.proofs._verify.verify` re-checks by expansion alone.
+:func:`~rotations.proofs._verify.verify` re-checks by polynomial arithmetic alone.
 
 A residual that does not reduce to zero is a failure; so is any check that cannot be
 put in one of these forms. The checker *refuses* (a failure with the reason, never a

@@ -1,4 +1,4 @@
-r"""Proof certificates, and their check by polynomial expansion alone.
+r"""Proof certificates, and their check by polynomial arithmetic alone.
 
 A ``groebner`` or ``trig`` proof ends with a polynomial identity
 
@@ -12,19 +12,26 @@ the relations :math:`S^2 + C^2 - 1` (with :math:`S = \sin x`, :math:`C = \cos x`
 it with :math:`N`. Nothing else is needed, which is the point: this module imports no
 Gröbner code and none of the code that found the cofactors. Its arithmetic is
 multiplication with sympy's sparse polynomials over the rationals: a rational expression
-goes over one denominator by products alone, with nothing cancelled and no gcd taken
-(:func:`_fractions`), and two of them are equal when their cross products are. Besides
-that it uses substitution and ``sympy.expand_trig`` (to tie a residual to its algebraic
-form: it expands sines and cosines of sums and multiples).
+goes over one denominator by products alone, with no gcd taken (:func:`_fractions`), two
+of them are equal when their cross products are, and one polynomial divides another
+exactly or not. Besides that it uses substitution, ``sympy.expand`` of arguments and
+``sympy.expand_trig`` (sines and cosines of sums and multiples expanded).
 
 Given the claim itself (what the identity's build returns, run again), the check first
 makes sure that the certificate is about it: the same residuals and the same assumptions.
 
-Why the check proves the claim: substitute the meanings :math:`S = \sin x, \dots` into
-:math:`N = \sum c_i g_i`. Every :math:`g_i` then vanishes where the assumptions hold
-(:math:`\sin^2 x + \cos^2 x = 1` and :math:`\sqrt B^{\,2} = B` everywhere), so :math:`N`
-does, and so does the residual :math:`N / D` wherever its denominator :math:`D` is not
-zero.
+Why the check proves the claim. Each relation is checked to vanish wherever the
+assumptions hold: an assumed one is a polynomial times the assumption as stated;
+:math:`S^2 + C^2 - 1` has :math:`S = \sin x`, :math:`C = \cos x`; :math:`s^2 - B` has
+:math:`s = \sqrt B` with :math:`B` a polynomial. The residual itself, trigonometric
+functions expanded and each atom that a variable stands for replaced by it, is written
+:math:`n / d` over the product :math:`d` of its own denominators; the check asks that
+:math:`D` divide :math:`d` exactly, :math:`d = F D`, and that :math:`D n = N d`, so that
+:math:`n = F N`. Then wherever the assumptions hold, :math:`N = \sum c_i g_i = 0`, so
+:math:`n = 0`, and the residual is 0 wherever its denominators are not. (A variable that
+stands for nothing, and any other atom, is a free variable, which is sound: what holds
+for every value holds for the atom's. The certificate's ``algebraic`` form is kept for
+the reader; the check does not rely on it.)
 """
 
 from __future__ import annotations
@@ -32,6 +39,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+from sympy.functions.elementary.hyperbolic import HyperbolicFunction
 from sympy.functions.elementary.trigonometric import TrigonometricFunction
 from sympy.polys.rings import PolyRing
 
@@ -53,7 +61,7 @@ class Entry:
 
 @dataclass(frozen=True)
 class Certificate:
-    r"""Everything needed to re-check a ``groebner`` or ``trig`` proof by expansion.
+    r"""Everything needed to re-check a ``groebner`` or ``trig`` proof by polynomial arithmetic.
 
     Attributes
     ----------
@@ -69,8 +77,9 @@ class Certificate:
     relations : tuple
         The polynomials :math:`g_i` of the proof.
     kinds : tuple
-        Why each :math:`g_i` vanishes: ``("assumed", k, denominator)`` (it is the numerator
-        of relation ``k`` of ``assuming``), ``("pythagoras", S, C)`` or ``("root", s)``.
+        Why each :math:`g_i` vanishes: ``("assumed", k, denominator)`` (it is relation
+        ``k`` of ``assuming`` times ``denominator``, a nonzero polynomial: its numerator),
+        ``("pythagoras", S, C)`` or ``("root", s)``.
     entries : tuple of Entry
         One per residual.
     """
@@ -98,8 +107,38 @@ def _variables(e, found: dict) -> None:
             _variables(a, found)
     elif e.is_Pow and e.exp.is_Integer:
         _variables(e.base, found)
-    elif e not in found:  # one variable however its arguments are written: √((a-c)²), √(a²-2ac+c²)
-        found[e] = e.func(*(sp.expand(a) for a in e.args)) if e.args else e
+    elif e.is_Pow and e.exp.is_Rational:  # B^(p/q) = (B^(1/q))^p: one variable, B^(1/q)
+        root = _root(e)
+        found.setdefault(root, root)
+    elif e not in found:
+        found[e] = _form(e)
+
+
+def _form(e):
+    """What makes atoms one variable, however their arguments are written: √((a-c)²) and
+    √(a²-2ac+c²), sin(x(1 + y)) and sin(x + xy)."""
+    if e.is_Pow and e.exp.is_Rational and not e.exp.is_Integer:
+        return _root(e) ** e.exp.p
+    plain = e.args and all(isinstance(a, sp.Expr) for a in e.args)
+    return e.func(*(sp.expand(a) for a in e.args)) if plain else e
+
+
+def _root(e):
+    """``B^(1/q)``, B expanded, for ``e = B^(p/q)``."""
+    return sp.Pow(sp.expand(e.base), sp.Rational(1, e.exp.q))
+
+
+def _named(e, alias: dict):
+    """``e`` with each atom that a variable stands for replaced by it (innermost first, so
+    that ``exp(a/√B)`` becomes ``exp(a/s)``), the atoms compared by :func:`_form`."""
+
+    def name(x):
+        if x.is_Pow and x.exp.is_Rational and not x.exp.is_Integer:
+            v = alias.get(_root(x))
+            return None if v is None else v**x.exp.p
+        return alias.get(_form(x)) if isinstance(x, sp.Function) else None
+
+    return e.replace(lambda x: name(x) is not None, name)
 
 
 def _fractions(exprs) -> list:
@@ -113,6 +152,10 @@ def _fractions(exprs) -> list:
     ``ValueError``.
     """
     exprs = [sp.sympify(e) for e in exprs]
+    if not all(e.is_commutative for e in exprs):
+        raise ValueError("a noncommutative expression is not a polynomial")
+    if any(e.has(sp.Float) for e in exprs):
+        raise ValueError("a float is not an exact number")
     found: dict = {}
     for e in exprs:
         _variables(e, found)
@@ -136,10 +179,14 @@ def _fractions(exprs) -> list:
                 else:
                     n, d = n * ad + an * d, d * ad
             return n, d
-        if e.is_Pow and e.exp.is_Integer:
-            bn, bd = over_one(e.base)
-            k = int(e.exp)
-            return (bn**k, bd**k) if k >= 0 else (bd**-k, bn**-k)
+        if e.is_Pow and e.exp.is_Rational:
+            bn, bd = over_one(e.base) if e.exp.is_Integer else (variable[_root(e)], ring.one)
+            k = int(e.exp.p)
+            if k >= 0:
+                return bn**k, bd**k
+            if not bn:  # 1 / 0, however it is written
+                raise ValueError("a denominator is zero")
+            return bd**-k, bn**-k
         return variable[e], ring.one
 
     return [over_one(e) for e in exprs]
@@ -159,11 +206,22 @@ def _zero(e) -> bool:
     return e == 0 or _equal(e, 0)
 
 
+_AS_SIN_COS = {
+    sp.tan: lambda u: sp.sin(u) / sp.cos(u),
+    sp.cot: lambda u: sp.cos(u) / sp.sin(u),
+    sp.sec: lambda u: 1 / sp.cos(u),
+    sp.csc: lambda u: 1 / sp.sin(u),
+}
+
+
 def _trig_expanded(x):
     """Sines and cosines of sums and multiples expanded (their arguments expanded first, so
-    that ``sin(Ω(1 - u/Ω))`` is seen as ``sin(Ω - u)``)."""
+    that ``sin(Ω(1 - u/Ω))`` is seen as ``sin(Ω - u)``; tan, cot, sec and csc written with
+    them); hyperbolic functions of sums expanded too."""
+    x = x.replace(lambda f: type(f) in _AS_SIN_COS, lambda f: _AS_SIN_COS[type(f)](f.args[0]))
     x = x.replace(
-        lambda f: isinstance(f, TrigonometricFunction), lambda f: f.func(sp.expand(f.args[0]))
+        lambda f: isinstance(f, (TrigonometricFunction, HyperbolicFunction)),
+        lambda f: f.func(sp.expand(f.args[0])),
     )
     return sp.expand_trig(x)
 
@@ -242,8 +300,8 @@ def verify(cert: Certificate, claim=None) -> str:
             return why
     back = dict(cert.names)
     subs = dict(cert.subs)
-    if subs and cert.method != "trig":
-        return "a change of variables belongs to a trig proof"
+    if (subs or back) and cert.method != "trig":
+        return "a change of variables or named variables belong to a trig proof"
     if len(cert.kinds) != len(cert.relations):
         return "every relation needs a reason"
     for i, (g, kind) in enumerate(zip(cert.relations, cert.kinds, strict=True)):
@@ -254,8 +312,8 @@ def verify(cert: Certificate, claim=None) -> str:
             stated = sp.sympify(cert.assuming[k])
             if subs:
                 stated = stated.subs(subs)
-            if den == 0 or not _same(stated, (g / den).xreplace(back)):
-                return f"relation {i} is not assumption {k}"
+            if not _polynomial(den, nonzero=True) or not _same(stated, (g / den).xreplace(back)):
+                return f"relation {i} is not assumption {k} times a polynomial"
         elif kind[0] == "pythagoras":
             _, S, C = kind
             x = back.get(S, sp.S.Zero).args
@@ -272,8 +330,10 @@ def verify(cert: Certificate, claim=None) -> str:
             meaning = back.get(s)
             if not (meaning is not None and meaning.is_Pow and meaning.exp == sp.S.Half):
                 return f"relation {i}: {s} does not stand for a square root"
-            # s² - B with s = √B: after the substitution it is √B² - B, identically zero
-            if not _zero(g.xreplace(back)):
+            # g = s² - B, B a polynomial without s, and s stands for √B: then g is √B² - B,
+            # zero wherever B is defined, which a polynomial B is everywhere
+            B = sp.expand(s**2 - g)
+            if B.has(s) or not _polynomial(B) or not _equal(meaning.base, B.xreplace(back)):
                 return f"relation {i} is not s² - B for s = √B"
         else:
             return f"relation {i} has no known reason {kind[0]!r}"
@@ -283,15 +343,49 @@ def verify(cert: Certificate, claim=None) -> str:
         residual = sp.sympify(e.residual)
         if subs:
             residual = residual.subs(subs)
-        tied = (
-            _same(residual, e.algebraic.xreplace(back))
-            if cert.method == "trig"
-            else _zero(residual - e.algebraic)
+        if cert.method == "trig":
+            residual = _trig_expanded(residual)
+        why = _entry(residual, e, cert.relations, back)
+        if why:
+            return f"residual {k}: {why}"
+    return ""
+
+
+def _polynomial(e, nonzero: bool = False) -> bool:
+    """``e`` is a polynomial (no denominator; with ``nonzero``, not the zero polynomial)."""
+    try:
+        ((n, d),) = _fractions([e])
+    except ValueError:
+        return False
+    return d == 1 and (bool(n) or not nonzero)
+
+
+def _entry(residual, e: Entry, relations, back: dict) -> str:
+    """'' when the residual, ``n / d`` over the product ``d`` of its own denominators, has
+    ``n = F N`` with ``N = sum(c * g)``: then n vanishes where the relations do, and so does
+    the residual wherever d is not zero.
+
+    Everything is read in one ring whose variables are the residual's atoms: the numerator
+    N, the denominator D, the cofactors c and the relations g with their variables replaced
+    by what they stand for (``S`` by ``sin x``, ...). Checked: N and D are polynomials, D is
+    not the zero polynomial, D divides d exactly (F = d / D), and D n = N d; then
+    D (n - F N) = 0, so n = F N. (The certificate's algebraic form is not needed.)
+    """
+    named = _named(residual, {_form(meaning): var for var, meaning in back.items()})
+    try:
+        (n, d), (N, n1), (D, d1), *rest = _fractions(
+            [named, e.numerator, e.denominator, *e.cofactors, *relations]
         )
-        if not tied:
-            return f"residual {k} is not its algebraic form"
-        if e.denominator == 0 or not _zero(e.algebraic - e.numerator / e.denominator):
-            return f"residual {k}: the numerator over the denominator is not the residual"
-        if not _combination(e.numerator, e.cofactors, cert.relations):
-            return f"residual {k}: the numerator is not the combination of the relations"
+    except ValueError as exc:
+        return str(exc)
+    if n1 != 1 or d1 != 1 or not D:
+        return "the numerator and the denominator must be polynomials, the denominator nonzero"
+    (F,), remainder = d.div([D])
+    if remainder or D * n != N * d:
+        return "the numerator over the denominator is not the residual"
+    if any(c != 1 for _, c in rest):
+        return "a cofactor or a relation is not a polynomial"
+    C, G = [c for c, _ in rest[: len(e.cofactors)]], [g for g, _ in rest[len(e.cofactors) :]]
+    if sum((c * g for c, g in zip(C, G, strict=True)), N.ring.zero) != N:
+        return "the numerator is not the combination of the relations"
     return ""
