@@ -14,6 +14,10 @@ from hypothesis import HealthCheck, settings
 
 SEED = 20261213
 
+# The tests decide every proof themselves: results the book's build stored are keyed on the
+# source files, and would not see the sign errors the mutation tests plant in memory.
+os.environ.pop("ROTATIONS_PROOF_STORE", None)
+
 # Property tests never flake: no deadline (the machine is shared, two cores), and under CI
 # the examples are derandomized, so that every run tries the same ones.
 settings.register_profile(

@@ -370,43 +370,64 @@ def test_report_with_certificates():
 
 # --- results decided once by the book's build -----------------------------------------------
 
+import json  # noqa: E402
+import os  # noqa: E402
 from dataclasses import replace  # noqa: E402
 
 from rotations.proofs import _store  # noqa: E402
 
 
-def test_stored_results_are_read_by_the_code_that_stored_them(tmp_path, monkeypatch):
-    path = tmp_path / "results.pickle"
+def test_stored_results_are_read_where_the_code_is_the_same(tmp_path, monkeypatch):
+    path = tmp_path / "results.json"
     pairs = [proofs.certify("2.2-unit-is-rotation"), proofs.certify("2.2-p1-norm")]
     # doctored, so that a result read from the file cannot pass for one decided again
     marked = [(replace(r, detail="from the file"), s) for r, s in pairs]
-    _store.save(path, marked)
+    assert _store.save(path, marked, _store.code_key())
     assert proofs.check("2.2-unit-is-rotation").detail == ""  # no variable: nothing is read
     monkeypatch.setenv(_store.VARIABLE, str(path))
     assert proofs.check("2.2-unit-is-rotation").detail == "from the file"
     assert proofs.check("2.2-unit-is-rotation").certificate is None  # kept out of the file
-    assert proofs.certify("2.2-p1-norm") == marked[1]
+    assert proofs.certify("2.2-p1-norm") == (replace(marked[1][0], certificate=None), "none needed")
     assert proofs.report("2.2-p1-norm")[0].detail == "from the file"
     # an identity that is not in the file is decided
     assert proofs.check("2.2-p3-conjugate-of-product").holds
     assert proofs.check("2.2-p3-conjugate-of-product").detail == ""
+    # the command line decides afresh
+    assert main(["--id", "2.2-p1-norm"]) == 0 and _store.VARIABLE not in os.environ
+    monkeypatch.setenv(_store.VARIABLE, str(path))
     # a stored failure stays a failure
-    _store.save(path, [(replace(pairs[1][0], holds=False, detail="failed"), "none needed")])
+    failed = [(replace(pairs[1][0], holds=False, detail="failed"), "none needed")]
+    assert _store.save(path, failed, _store.code_key())
+    assert not proofs.report("2.2-p1-norm").holds
+    # results decided by code that has changed since its key was taken are not saved
+    assert not _store.save(path, marked, "the key of other code")
     assert not proofs.report("2.2-p1-norm").holds
 
 
-def test_results_of_other_code_are_not_read(tmp_path, monkeypatch):
-    import pickle
-
-    path = tmp_path / "results.pickle"
+def test_results_of_other_code_or_odd_files_are_not_read(tmp_path, monkeypatch):
+    path = tmp_path / "results.json"
     r, status = proofs.certify("2.2-p1-norm")
+    key = _store.code_key()
+    assert _store.save(path, [(replace(r, detail="x"), status)], key)
+    good = json.loads(path.read_text())
     monkeypatch.setenv(_store.VARIABLE, str(path))
-    for content in (
-        pickle.dumps({"key": "other code", "results": {r.id: (replace(r, detail="x"), status)}}),
-        b"not a pickle",
-    ):
-        path.write_bytes(content)
-        assert proofs.check("2.2-p1-norm").detail == ""
+    assert proofs.check("2.2-p1-norm").detail == "x"
+    odd = [
+        {**good, "key": "other code"},
+        {"key": key},
+        {"key": key, "results": None},
+        {"key": key, "results": ["yes"]},
+        {
+            "key": key,
+            "results": [{"result": {**good["results"][0]["result"], "holds": 1}, "status": status}],
+        },  # fmt: skip
+        [good],
+    ]
+    for content in [json.dumps(x) for x in odd] + ["not json", ""]:
+        path.write_text(content)
+        assert proofs.check("2.2-p1-norm").detail == "", content
+    path.write_bytes(b"\xff\xfe")
+    assert proofs.check("2.2-p1-norm").detail == ""
     path.unlink()
     assert proofs.check("2.2-p1-norm").detail == ""
 

@@ -10,8 +10,9 @@ reply that has arrived.
 
 Every chapter shows proofs of the catalogue, and the proof catalogue shows them all. So the
 whole catalogue is decided first, once, on all cores (with its certificates re-checked), into
-a file next to the cache that the chapters' kernels read (rotations.proofs._store): only the
-code that decided a result reads it, so a change to the library decides everything again.
+a file next to the cache that the chapters' kernels read (rotations.proofs._store). The file
+is read only where the library's source files and the versions that decisions depend on are
+what they were when the decisions began, so a change to them decides everything again.
 
 Usage: python book/_ext/preexecute.py [CACHE_DIR]   (default: _build/.jupyter_cache)
 """
@@ -73,7 +74,7 @@ def chapters() -> list[Path]:
 def store_path(cache_dir: str) -> Path:
     """The file of the catalogue's results, next to the cache: an absolute path, since each
     kernel runs in its chapter's folder."""
-    return Path(cache_dir).resolve().parent / "proof-results.pickle"
+    return Path(cache_dir).resolve().parent / "proof-results.json"
 
 
 def decide_once(store: Path) -> None:
@@ -84,7 +85,9 @@ def decide_once(store: Path) -> None:
 
     os.environ[_store.VARIABLE] = str(store)
     if len(_store.stored()) < len(proofs.catalogue()):
-        _store.save(store, proofs.certify_all(processes=os.cpu_count()))
+        key = _store.code_key()  # before deciding: a file edited meanwhile is not trusted
+        if not _store.save(store, proofs.certify_all(processes=os.cpu_count()), key):
+            print("the library changed while its proofs were decided: nothing stored")
 
 
 def main(cache_dir: str) -> int:

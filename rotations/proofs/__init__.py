@@ -13,8 +13,9 @@ certificates that re-check every ``groebner`` and ``trig`` proof by polynomial a
 >>> result.holds, result.method
 (True, 'expand')
 
-The book's build decides the catalogue once and its pages read the results, only when
-the library's code is the same (``rotations.proofs._store``).
+The book's build decides the catalogue once and its pages read the results, only where
+the library's source files and versions are still the ones decided on
+(``rotations.proofs._store``).
 
 Run ``python -m rotations.proofs`` for the whole catalogue, and
 ``python -m rotations.proofs --verify-certificates`` to re-check the certificates.
@@ -118,8 +119,8 @@ def catalogue(section: str | None = None) -> list[Identity]:
 def check(id: str) -> Result:
     """Decide the identity ``id``; returns a :class:`Result` with ``.holds``.
 
-    Where the book's build has decided it already, with this very code, its result is read
-    instead (without its certificate: see ``rotations.proofs._store``).
+    In a page of the book's build, which has decided it already on the same source files,
+    the stored result is read instead (without its certificate: ``rotations.proofs._store``).
     """
     hit = _store.stored().get(id)
     return hit[0] if hit else _check(id)
@@ -138,7 +139,8 @@ def certify(id: str) -> tuple[Result, str]:
     >>> certify("2.2-unit-is-rotation")[1]
     're-verified'
 
-    Like :func:`check`, it reads what the book's build stored for this very code.
+    In a page of the book's build, it reads the stored result and status instead, as
+    :func:`check` does.
     """
     hit = _store.stored().get(id)
     if hit:

@@ -7,7 +7,7 @@ import os
 import sys
 import time
 
-from . import SECTIONS, catalogue, certify, certify_all, check, check_all, coverage_markdown
+from . import SECTIONS, _store, catalogue, certify, certify_all, check, check_all, coverage_markdown
 from ._core import registry
 
 
@@ -43,6 +43,7 @@ def main(argv: list[str] | None = None) -> int:
         help="worker processes (default: the number of cores; 1 for none)",
     )  # fmt: skip
     args = parser.parse_args(argv)
+    os.environ.pop(_store.VARIABLE, None)  # the command line decides afresh, whatever is stored
 
     if args.section is not None and args.section not in SECTIONS:
         print(f"unknown section {args.section!r}; valid sections: {', '.join(SECTIONS)}",
