@@ -296,6 +296,16 @@ def test_forged_certificates_of_false_claims_fail():
     for why, cert in cases.items():
         claim = ([e.residual for e in cert.entries], list(cert.assuming), None)
         assert why in _verify.verify(cert, claim), why
+    # a claim's own symbol named for something else: x "stands for" exp(y), so x = exp(y)
+    r = x - sp.exp(y)
+    named = forged("trig", (), ((x, sp.exp(y)),), (), (), (_verify.Entry(r, 0, 0, 1, ()),))
+    assert "named variable" in _verify.verify(named, ([r], [], None))
+    # the certificate's residual equals the claim's once expanded, but has a pole at a = 0,
+    # where the claim y = 7 is made: the claim's own residual is checked
+    padded = y - 7 + (a + 1) / a - 1 - 1 / a
+    cert = forged("groebner", (a,), (), (a,), (("assumed", 0, 1),),
+                  (_verify.Entry(padded, padded, a * (y - 7), a, (y - 7,)),))  # fmt: skip
+    assert "not the residual" in _verify.verify(cert, ([y - 7], [a], None))
     A, B = sp.symbols("A B", commutative=False)
     assert not _verify._zero(A * B - B * A)  # noncommuting symbols are not polynomial variables
     inverted = 1 / (y + 1 / zero)  # 1 / (y + 1/0): a zero denominator, inverted

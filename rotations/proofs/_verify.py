@@ -18,25 +18,30 @@ exactly or not. Besides that it uses substitution, ``sympy.expand`` of arguments
 ``sympy.expand_trig`` (sines and cosines of sums and multiples expanded).
 
 Given the claim itself (what the identity's build returns, run again), the check first
-makes sure that the certificate is about it: the same residuals and the same assumptions.
+makes sure that the certificate is about it: the same residuals, the same assumptions and
+the same change of variables; it then checks the claim's own residuals and assumptions. A
+change of variables (``subs``) is part of the identity's statement: the check does not ask
+whether it reaches every value.
 
-Why the check proves the claim. Each relation is checked to vanish wherever the
-assumptions hold: an assumed one is a polynomial times the assumption as stated;
+Why the check proves the claim. Each named variable is a symbol of its own, outside the
+claim, and stands for the sine or cosine of a symbol or for a square root, as one relation
+says. Each relation is checked to vanish wherever the assumptions hold: an assumed one is
+a polynomial in symbols (finite everywhere) times the assumption as stated;
 :math:`S^2 + C^2 - 1` has :math:`S = \sin x`, :math:`C = \cos x`; :math:`s^2 - B` has
 :math:`s = \sqrt B` with :math:`B` a polynomial. The residual itself, trigonometric
 functions expanded and each atom that a variable stands for replaced by it, is written
 :math:`n / d` over the product :math:`d` of its own denominators; the check asks that
 :math:`D` divide :math:`d` exactly, :math:`d = F D`, and that :math:`D n = N d`, so that
 :math:`n = F N`. Then wherever the assumptions hold, :math:`N = \sum c_i g_i = 0`, so
-:math:`n = 0`, and the residual is 0 wherever its denominators are not. (A variable that
-stands for nothing, and any other atom, is a free variable, which is sound: what holds
-for every value holds for the atom's. The certificate's ``algebraic`` form is kept for
-the reader; the check does not rely on it.)
+:math:`n = 0`, and the residual is 0 wherever its denominators are not 0 and its atoms
+are defined. (Any other atom, and a variable of the certificate that is not named, is a
+free variable, which is sound: what holds for every value holds for the atom's. The
+certificate's ``algebraic`` form is kept for the reader; the check does not rely on it.)
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import sympy as sp
 from sympy.functions.elementary.hyperbolic import HyperbolicFunction
@@ -262,9 +267,10 @@ def _flat(x, relation: bool = False) -> list:
     return [sp.sympify(x)]
 
 
-def _claim(cert: Certificate, claim) -> str:
-    """'' when the certificate is about ``claim = (built, relations, subs)``: what a build
-    returned, with the identity's own relations and change of variables."""
+def _claim(cert: Certificate, claim) -> tuple[str, list, list]:
+    """``('', residuals, assumptions)`` when the certificate is about ``claim = (built,
+    relations, subs)``: what a build returned, with the identity's own relations and change
+    of variables; else ``(why, [], [])``."""
     built, relations, subs = claim
     assuming = list(relations) if isinstance(relations, (list, tuple)) else [relations]
     if hasattr(built, "residuals") and hasattr(built, "assuming"):  # a Goal
@@ -272,17 +278,17 @@ def _claim(cert: Certificate, claim) -> str:
         built = built.residuals
     residuals, assumed = _flat(built), _flat(assuming, relation=True)
     if dict(cert.subs) != dict(subs or {}):
-        return "the certificate's change of variables is not the identity's"
+        return "the certificate's change of variables is not the identity's", [], []
     if len(residuals) != len(cert.entries) or any(
         r != e.residual and sp.expand(r - e.residual) != 0
         for r, e in zip(residuals, cert.entries, strict=True)
     ):
-        return "the certificate's residuals are not the identity's"
+        return "the certificate's residuals are not the identity's", [], []
     if len(assumed) != len(cert.assuming) or any(
         a != b and sp.expand(a - b) != 0 for a, b in zip(assumed, cert.assuming, strict=True)
     ):
-        return "the certificate's assumptions are not the identity's"
-    return ""
+        return "the certificate's assumptions are not the identity's", [], []
+    return "", residuals, assumed
 
 
 def verify(cert: Certificate, claim=None) -> str:
@@ -295,15 +301,24 @@ def verify(cert: Certificate, claim=None) -> str:
     if cert.method not in ("groebner", "trig"):
         return f"unknown method {cert.method!r}"
     if claim is not None:
-        why = _claim(cert, claim)
+        why, residuals, assumed = _claim(cert, claim)
         if why:
             return why
+        # from here on, the claim's own expressions (the certificate's were only compared
+        # by expansion, which may cancel a denominator)
+        entries = tuple(
+            replace(e, residual=r) for e, r in zip(cert.entries, residuals, strict=True)
+        )
+        cert = replace(cert, assuming=tuple(assumed), entries=entries)
     back = dict(cert.names)
     subs = dict(cert.subs)
     if (subs or back) and cert.method != "trig":
         return "a change of variables or named variables belong to a trig proof"
     if len(cert.kinds) != len(cert.relations):
         return "every relation needs a reason"
+    why = _names(cert, back, subs)
+    if why:
+        return why
     for i, (g, kind) in enumerate(zip(cert.relations, cert.kinds, strict=True)):
         if kind[0] == "assumed":
             _, k, den = kind
@@ -312,7 +327,11 @@ def verify(cert: Certificate, claim=None) -> str:
             stated = sp.sympify(cert.assuming[k])
             if subs:
                 stated = stated.subs(subs)
-            if not _polynomial(den, nonzero=True) or not _same(stated, (g / den).xreplace(back)):
+            if not (
+                _polynomial(den, nonzero=True)
+                and all(v.is_Symbol for v in _atoms(den))  # finite everywhere
+                and _same(stated, (g / den).xreplace(back))
+            ):
                 return f"relation {i} is not assumption {k} times a polynomial"
         elif kind[0] == "pythagoras":
             _, S, C = kind
@@ -348,6 +367,32 @@ def verify(cert: Certificate, claim=None) -> str:
         why = _entry(residual, e, cert.relations, back)
         if why:
             return f"residual {k}: {why}"
+    return ""
+
+
+def _atoms(e) -> list:
+    found: dict = {}
+    _variables(sp.sympify(e), found)
+    return list(found)
+
+
+def _names(cert: Certificate, back: dict, subs: dict) -> str:
+    """'' when every named variable is a symbol of its own, not in the claim, and stands
+    for what a relation's kind says (sin x or cos x of a symbol x, or √B): the kinds'
+    checks then fix every meaning."""
+    if len(back) != len(cert.names) or not all(v.is_Symbol for v in back):
+        return "each named variable must be one symbol, named once"
+    stated = [*cert.assuming, *(e.residual for e in cert.entries)]
+    claimed = set().union(
+        *(sp.sympify(x).subs(subs).free_symbols for x in stated),
+        *(m.free_symbols for m in back.values()),
+    )
+    if claimed & set(back):
+        return "a named variable is also a symbol of the claim or of a meaning"
+    cited = [v for kind in cert.kinds if kind[0] == "pythagoras" for v in kind[1:]]
+    cited += [kind[1] for kind in cert.kinds if kind[0] == "root"]
+    if sorted(map(str, cited)) != sorted(map(str, back)) or set(cited) != set(back):
+        return "each named variable must be the sine, cosine or root of exactly one relation"
     return ""
 
 
