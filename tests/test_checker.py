@@ -313,6 +313,13 @@ def test_forged_certificates_of_false_claims_fail():
     assert not _verify._equal(sp.sin(sp.Float(0.5) * x), sp.sin(sp.Float(0.5) * x) + 0)
 
 
+def test_an_assumption_divided_by_a_function_is_refused():
+    # x / Γ(x) = 0 also at x = -1, -2, ... (poles of Γ), where x = 0 is false
+    r = rot.proofs.prove(x, 0, assuming=[x / sp.gamma(x)])
+    assert not r.holds and "infinite" in r.detail
+    assert rot.proofs.prove(x * sp.gamma(y), 0, assuming=[x]).holds  # a function elsewhere is fine
+
+
 def test_atoms_with_arguments_that_are_not_expressions():
     f = sp.Function("f")
     for atom in (sp.Derivative(f(x), x), sp.Integral(f(x), (x, 0, 1))):

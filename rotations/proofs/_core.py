@@ -33,7 +33,9 @@ proof): a build with no residuals; a build whose return does not fit its method 
 :class:`Goal` for ``expand`` or ``cancel``, booleans for any method but ``exact``,
 anything but booleans for ``exact``); relations with 1 in their ideal; a ``Float`` in a
 residual or a relation (constants must be exact); sines and cosines of anything that
-``expand_trig`` cannot bring to single symbols. No numeric evaluation is ever used.
+``expand_trig`` cannot bring to single symbols; an assumption divided by a function or a
+root (its numerator vanishes where it does only where that denominator is finite). No
+numeric evaluation is ever used.
 """
 
 from __future__ import annotations
@@ -410,6 +412,11 @@ def _modulo(method, residuals, assuming, subs) -> tuple[str, Certificate | None]
     relations, kinds = [], []
     for k, r in enumerate(alg_rel):
         g, den = _fraction(r)
+        poles = den.atoms(sp.Function) | {p for p in den.atoms(sp.Pow) if not p.exp.is_Integer}
+        if poles:  # the numerator g vanishes where r does only where den is finite
+            f = sorted(poles, key=sp.default_sort_key)[0]
+            raise Refused(f"assumption {k} is divided by {f}, which may be infinite where it "
+                          "holds; state it without that denominator")  # fmt: skip
         relations.append(g)
         kinds.append(("assumed", k, den))
     relations += algebra.relations
