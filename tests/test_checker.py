@@ -307,7 +307,7 @@ def test_forged_certificates_of_false_claims_fail():
                   (_verify.Entry(padded, padded, a * (y - 7), a, (y - 7,)),))  # fmt: skip
     assert "not the residual" in _verify.verify(cert, ([y - 7], [a], None))
     A, B = sp.symbols("A B", commutative=False)
-    assert not _verify._zero(A * B - B * A)  # noncommuting symbols are not polynomial variables
+    assert not _verify._equal(A * B - B * A, 0)  # noncommuting symbols are not polynomial variables
     inverted = 1 / (y + 1 / zero)  # 1 / (y + 1/0): a zero denominator, inverted
     assert not _verify._equal(x + inverted, x)
     assert not _verify._equal(sp.sin(sp.Float(0.5) * x), sp.sin(sp.Float(0.5) * x) + 0)
@@ -330,14 +330,19 @@ def test_atoms_with_arguments_that_are_not_expressions():
 
 def test_the_verifier_multiplies_out_and_cancels_nothing():
     """The re-check's arithmetic: over one denominator by products alone, exact numbers."""
-    assert _verify._zero(x / (x - y) - y / (x - y) - 1)  # holds wherever x != y
-    assert not _verify._zero(x**2 - x) and not _verify._zero(1 / x - 1 / y)
+    assert _verify._equal(x / (x - y) - y / (x - y) - 1, 0)  # holds wherever x != y
+    assert not _verify._equal(x**2, x) and not _verify._equal(1 / x, 1 / y)
     never = sp.Pow(sp.Add(x, -x, evaluate=False), -1, evaluate=False)  # 1 / (x - x)
     # 0 / (x - x): a denominator that is zero proves nothing
     assert not _verify._equal(sp.Mul(0, never, evaluate=False), 0)
-    assert not _verify._combination(x / 2, [x], [sp.Float(0.5)])  # floats are not exact
-    assert not _verify._combination(x, [1 / y], [x * y])  # a cofactor must be a polynomial
-    assert _verify._combination(x, [sp.Rational(1, 2)], [2 * x])
+
+    def entry(residual, cofactors, relations):
+        e = _verify.Entry(residual, residual, residual, sp.S.One, tuple(cofactors))
+        return _verify._entry(residual, e, relations, {})
+
+    assert "float" in entry(x / 2, [x], [sp.Float(0.5)])  # floats are not exact
+    assert "not a polynomial" in entry(x, [1 / y], [x * y])  # a cofactor must be a polynomial
+    assert entry(x, [sp.Rational(1, 2)], [2 * x]) == ""
     # a function or a root is one variable however its argument is written
     assert _verify._equal(sp.sqrt((a - b) ** 2) + 1, 1 + sp.sqrt(a**2 - 2 * a * b + b**2))
     assert _verify._same(sp.sin(x * (1 - y / x)), sp.sin(x) * sp.cos(y) - sp.cos(x) * sp.sin(y))

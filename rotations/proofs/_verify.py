@@ -206,11 +206,6 @@ def _equal(x, y) -> bool:
     return bool(dx) and bool(dy) and nx * dy == ny * dx
 
 
-def _zero(e) -> bool:
-    """True when the rational expression ``e`` is identically zero."""
-    return e == 0 or _equal(e, 0)
-
-
 _AS_SIN_COS = {
     sp.tan: lambda u: sp.sin(u) / sp.cos(u),
     sp.cot: lambda u: sp.cos(u) / sp.sin(u),
@@ -234,23 +229,6 @@ def _trig_expanded(x):
 def _same(x, y) -> bool:
     """``x`` and ``y`` are the same function once sines and cosines are expanded."""
     return _equal(_trig_expanded(x), _trig_expanded(y))
-
-
-def _combination(numerator, cofactors, relations) -> bool:
-    """``numerator == sum(c * g)``, multiplied out as sparse polynomials over QQ.
-
-    Every symbol or other atom (a function, ``pi``) is a variable; the products and the sum
-    are exact, and every term must be a polynomial (no denominator).
-    """
-    try:
-        polys = _fractions([numerator, *cofactors, *relations])
-    except ValueError:
-        return False
-    if any(d != 1 for _, d in polys):
-        return False
-    N, *rest = (n for n, _ in polys)
-    C, G = rest[: len(cofactors)], rest[len(cofactors) :]
-    return sum((c * g for c, g in zip(C, G, strict=True)), N.ring.zero) == N
 
 
 def _flat(x, relation: bool = False) -> list:
