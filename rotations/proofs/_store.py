@@ -31,8 +31,17 @@ from pathlib import Path
 
 VARIABLE = "ROTATIONS_PROOF_STORE"
 _PACKAGE = Path(__file__).resolve().parents[1]
-_FIELDS = {"id": str, "section": str, "statement": str, "method": str, "holds": bool,
-           "seconds": float, "detail": str}  # fmt: skip
+_TYPES = {"str": str, "bool": bool, "float": float}
+
+
+def _fields() -> dict:
+    """Result's fields but the certificate, with their types (read off the dataclass, so
+    that a field added there is kept here too)."""
+    from dataclasses import fields
+
+    from ._core import Result
+
+    return {f.name: _TYPES[f.type] for f in fields(Result) if f.name != "certificate"}
 
 
 def _version(name: str) -> str:
@@ -72,7 +81,7 @@ def save(path: str | os.PathLike, pairs: list, key: str) -> bool:
     if code_key() != key:
         return False
     results = [
-        {"result": {f: getattr(r, f) for f in _FIELDS}, "status": status} for r, status in pairs
+        {"result": {f: getattr(r, f) for f in _fields()}, "status": status} for r, status in pairs
     ]
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -85,6 +94,7 @@ def save(path: str | os.PathLike, pairs: list, key: str) -> bool:
 def _parse(text: str, key: str) -> dict:
     from ._core import Result
 
+    expected = _fields()
     try:
         data = json.loads(text)
     except ValueError:
@@ -98,8 +108,8 @@ def _parse(text: str, key: str) -> dict:
         if not (
             isinstance(fields, dict)
             and isinstance(status, str)
-            and fields.keys() == _FIELDS.keys()
-            and all(type(fields[f]) is t for f, t in _FIELDS.items())
+            and fields.keys() == expected.keys()
+            and all(type(fields[f]) is t for f, t in expected.items())
         ):
             return {}  # not a file of results: nothing is read from it
         out[fields["id"]] = (Result(**fields, certificate=None), status)
