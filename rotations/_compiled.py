@@ -28,6 +28,11 @@ whole batch once for nothing, a non-finite product, a zero, huge or tiny quatern
 a vector entry outside the range, a t out of range. (Where the numpy path rescales a
 rotation and computes it again, the second computation may run in the loop.)
 
+The product of two 1-d batches shorter than the threads share is a single call, with no
+check in Python but that the components are ndarrays (not a subclass) of one dimension:
+numba types the arguments at each call, and the code it compiled for any other dtype or
+rank, or for components of other lengths, computes nothing and says so.
+
 The values are the same to the bit (for slerp and an axis and angle, where numpy's float64
 sin, arctan2 and tan are the C library's, as on the x86-64 machine without AVX-512 that the
 tests ran on; numpy's own loops for other processors may differ in the last bit, and the
@@ -274,20 +279,60 @@ _F64 = _backend._F64  # float64 (an array's dtype is this object, unless unpickl
 _SHARED = 4 * _backend.BLOCK  # the least batch the threads share (2 BLOCK items each)
 
 
+def _product_short(a1, b1, c1, d1, a2, b2, c2, d2, out) -> int:
+    """The products of 1-d float64 batches into ``out`` (4, n): 0, or 1 where a product
+    is not finite, or 2, nothing computed: the arrays are of another kind or length."""
+
+
+@overload(_product_short)
+def _product_short_typed(a1, b1, c1, d1, a2, b2, c2, d2, out):
+    ins = (a1, b1, c1, d1, a2, b2, c2, d2)
+    if not all(isinstance(x, types.Array) and x.ndim == 1 and x.dtype == types.float64
+               for x in ins) or out != types.Array(types.float64, 2, "C"):  # fmt: skip
+        return lambda a1, b1, c1, d1, a2, b2, c2, d2, out: 2  # decided when compiling
+
+    def impl(a1, b1, c1, d1, a2, b2, c2, d2, out):
+        n = out.shape[1]
+        if not (len(a1) == n and len(b1) == n and len(c1) == n and len(d1) == n
+                and len(a2) == n and len(b2) == n and len(c2) == n and len(d2) == n):  # fmt: skip
+            return 2
+        return 0 if _product_loop(a1, b1, c1, d1, a2, b2, c2, d2, out, 0, n) else 1
+
+    return impl
+
+
+@_jit
+def _short(a1, b1, c1, d1, a2, b2, c2, d2, out) -> int:
+    """_product_short, compiled for each kind of arguments at its first call: numba's own
+    check of their types, at every call, picks the code (so no check here is repeated in
+    Python)."""
+    return _product_short(a1, b1, c1, d1, a2, b2, c2, d2, out)
+
+
 def product(q, p):
     """The products ``q p`` (a Quaternion), or None: the numpy path computes them."""
-    ins = [q.a, q.b, q.c, q.d, p.a, p.b, p.c, p.d]
-    if not _same(ins):
-        return None
-    shape = ins[0].shape
-    out = np.empty((4, *shape))
-    if len(shape) == 1 and shape[0] < _SHARED:  # the common case, in the fewest steps
-        ok = _product_loop(*ins, out, 0, shape[0])
+    a1, b1, c1, d1, a2, b2, c2, d2 = ins = q.a, q.b, q.c, q.d, p.a, p.b, p.c, p.d
+    # ndarray subclasses (numba would read a masked array's data alone), broadcasts and a
+    # batch the threads share go the general way
+    if type(a1) is type(b1) is type(c1) is type(d1) is type(a2) is type(b2) is type(c2) \
+            is type(d2) is np.ndarray and a1.ndim == a2.ndim == 1 \
+            and (n := len(a1)) < _SHARED:  # fmt: skip
+        out = np.empty((4, n))
+        try:
+            status = _short(a1, b1, c1, d1, a2, b2, c2, d2, out)  # not *ins: quicker
+        except numba.core.errors.NumbaError:  # an array numba does not take (byte order)
+            status = 2
+        if status == 1:
+            return None
     else:
+        status = 2
+    if status == 2:
+        if not _same(ins):
+            return None
         flat = [x.reshape(-1) for x in ins]
-        ok = _run(_product_loop, [*flat, out.reshape((4, -1))], len(flat[0]))
-    if not ok:
-        return None
+        out = np.empty((4, *ins[0].shape))
+        if not _run(_product_loop, [*flat, out.reshape((4, -1))], len(flat[0])):
+            return None
     prod = object.__new__(_q.Quaternion)  # Quaternion._new, one call fewer
     prod.a, prod.b, prod.c, prod.d, prod.symbolic = out[0], out[1], out[2], out[3], False
     return prod

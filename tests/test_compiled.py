@@ -240,6 +240,58 @@ def test_broadcasts_strided_and_read_only_components():
         assert_same(op, frozen, long[1::3], v)
 
 
+def test_the_short_product_checks_its_arguments():
+    """A product of 1-d batches shorter than a shared one goes through a loop compiled for
+    float64 arrays alone; every other kind of component goes the general way or to numpy."""
+    rng = np.random.default_rng(SEED)
+    x = rng.normal(size=(2, 12, 4))
+    q, p = batch(x[0]), batch(x[1])
+    assert TAKEN["product"](q, p, None) is not None
+    contiguous = "(" + ", ".join(["Array(float64, 1, 'C', False, aligned=True)"] * 8)
+    assert contiguous + ", Array(float64, 2, 'C', False, aligned=True))" in [
+        str(sig) for sig in _compiled._short.signatures
+    ]  # the product went the short way
+
+    def with_components(q, *comps):
+        out = Quaternion.from_array(q.to_array())
+        out.a, out.b, out.c, out.d = comps
+        return out
+
+    class Sub(np.ndarray):
+        pass
+
+    masked = np.ma.array(q.a, mask=[True] + [False] * 11)
+    unaligned = np.frombuffer(b"\0" + q.a.tobytes(), dtype=np.float64, offset=1)
+    cases = {
+        "mixed layouts": (q.a, x[0, :, 1], q.c, q.d),  # a strided column among rows
+        "a masked component": (masked, q.b, q.c, q.d),
+        "an ndarray subclass": (q.a.view(Sub), q.b, q.c, q.d),
+        "big-endian": (q.a.astype(">f8"), q.b, q.c, q.d),
+        "unaligned": (unaligned, q.b, q.c, q.d),
+        "read-only": (np.broadcast_to(q.a, (12,)), q.b, q.c, q.d),
+        "stride 0": (np.lib.stride_tricks.as_strided(q.a, (12,), (0,)), q.b, q.c, q.d),
+        "float32": (q.a.astype(np.float32), q.b, q.c, q.d),
+        "a shorter component": (q.a[:11], q.b, q.c, q.d),
+    }
+    for name, comps in cases.items():
+        r = with_components(q, *comps)
+        for left, right in ((r, p), (p, r)):
+            fast = _compiled.product(left, right)
+            if name in ("a masked component", "an ndarray subclass", "big-endian", "float32",
+                        "a shorter component"):  # fmt: skip
+                assert fast is None, name  # the numpy path's
+            else:
+                assert fast is not None, name
+                expected = Quaternion.from_array(np.stack(comps, axis=-1)) * right
+                if left is p:
+                    expected = p * Quaternion.from_array(np.stack(comps, axis=-1))
+                assert np.array_equal(fast.to_array(), expected.to_array()), name
+    empty = batch(np.empty((0, 4)))
+    assert _compiled.product(empty, empty).to_array().shape == (0, 4)
+    huge = batch(np.full((3, 4), 1e200))
+    assert _compiled.product(huge, huge) is None  # not finite: the numpy path names it
+
+
 finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
 
 
