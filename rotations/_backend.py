@@ -72,8 +72,9 @@ def finite_floats(x: Any, n: int):
     which names the problem). The fast way in for a single rotation."""
     if type(x) is np.ndarray:
         if x.dtype is _F64 and x.shape == (n,):  # the common case, in the fewest steps
-            values = x.tolist()
-            return values if all(map(math.isfinite, values)) else None
+            values = x.tolist()  # a finite sum has finite terms; else each is looked at
+            finite = math.isfinite(sum(values)) or all(map(math.isfinite, values))
+            return values if finite else None
         if x.shape != (n,) or x.dtype.kind not in "iuf":
             return None
         values = x.tolist()

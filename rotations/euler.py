@@ -64,6 +64,19 @@ def _parse(seq: str) -> tuple[str, bool]:
     return _parse_checked(seq)
 
 
+def _sequence(seq: str) -> tuple[str, bool, tuple[int, int, int]]:
+    """:func:`_parse` and the :func:`_order` of the product, in one step for a valid one."""
+    if type(seq) is str and len(seq) == 3:
+        return _sequence_known(seq)
+    return _sequence_known.__wrapped__(seq)
+
+
+@functools.cache
+def _sequence_known(seq: str) -> tuple[str, bool, tuple[int, int, int]]:
+    axes, extrinsic = _parse_checked(seq)
+    return axes, extrinsic, _order(axes, extrinsic)
+
+
 def _parse_checked(seq: str) -> tuple[str, bool]:
     """Lowercase axes and whether the sequence is extrinsic; ValueError if malformed."""
     if not isinstance(seq, str) or len(seq) != 3:
@@ -116,10 +129,9 @@ def euler_to_matrix(angles: ArrayLike, seq: str):
     >>> np.allclose(euler_to_matrix(a, "XYZ"), rot_x(0.1) @ rot_y(0.2) @ rot_z(0.3))
     True
     """
-    axes, extrinsic = _parse(seq)
     # the product in the order it is written: R_i(θ₀) R_j(θ₁) R_k(θ₂) intrinsic, and the
     # extrinsic sequence reversed, R_k(θ₂) R_j(θ₁) R_i(θ₀)
-    order = _order(axes, extrinsic)
+    axes, extrinsic, order = _sequence(seq)
     t = finite_floats(angles, 3)
     if t is not None:  # one set of angles: Python floats
         if extrinsic:
@@ -144,7 +156,6 @@ def euler_to_matrix(angles: ArrayLike, seq: str):
     return blocked(lambda *t: _euler_matrix(NP, order, *t), ins, 9, False, shape, (3, 3))
 
 
-@functools.cache
 @functools.cache
 def _order(axes: str, extrinsic: bool) -> tuple[int, int, int]:
     """The axes (0, 1, 2 for x, y, z) of the product as written, R_i R_j R_k."""

@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._backend import (
+    _TINY,
     ATOL,
     BLOCK,
     NP,
@@ -544,7 +545,12 @@ class Quaternion:
                [ 0.,  0.,  1.]])
         """
         if type(self.a) is float:  # a single one: Python floats
-            return np.array(_matrix_entries(PY, self.a, self.b, self.c, self.d)).reshape(3, 3)
+            a, b, c, d = self.a, self.b, self.c, self.d
+            n2 = _squares(a, b, c, d)
+            # in range, what _scaled would give (f = 1), without its steps; else _scaled's
+            entries = (_matrix_of(PY, a, b, c, d, n2) if _TINY <= n2 < math.inf
+                       else _matrix_entries(PY, a, b, c, d))  # fmt: skip
+            return np.array(entries).reshape(3, 3)
         if self.symbolic:
             return assemble(_rows(_matrix_entries(SP, *self.components())), True)
         if self.shape == ():  # numpy scalars or 0-d arrays
@@ -1094,6 +1100,11 @@ def _normalized(xp, a, b, c, d) -> tuple:
 def _matrix_entries(xp, a, b, c, d) -> tuple:
     """The nine entries of R(q) / |q|², row by row."""
     f, a, b, c, d, n2 = _scaled(xp, (a, b, c, d), zero="rotation matrix")
+    return _matrix_of(xp, a, b, c, d, n2)
+
+
+def _matrix_of(xp, a, b, c, d, n2) -> tuple:
+    """The entries of :func:`_matrix_entries` for ``n2 = |q|²``, in range (see _scaled)."""
     s = 2 / n2
     bs, cs, ds = b * s, c * s, d * s
     ab, ac, ad = a * bs, a * cs, a * ds
