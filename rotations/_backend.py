@@ -21,12 +21,17 @@ def is_symbolic(*values: Any) -> bool:
     sympy is imported only when it is needed, so numeric users never pay for it.
     """
     for v in values:
+        if type(v) in _PLAIN:  # the common cases, in one step
+            continue
         if isinstance(v, (list, tuple)):
             if is_symbolic(*v):
                 return True
         elif type(v).__module__.startswith("sympy"):
             return True
     return False
+
+
+_PLAIN = frozenset((np.ndarray, float, int))
 
 
 def sympy():
@@ -247,12 +252,16 @@ class PY:
 
     @staticmethod
     def argmax(*values):
-        return max(range(len(values)), key=values.__getitem__)
+        return values.index(max(values))  # the first of the largest, as max with a key
 
     @staticmethod
     def maxabs(*values):
-        # Python's max drops a NaN that is not first: a NaN entry must give a NaN defect
-        return math.nan if any(map(math.isnan, values)) else max(map(abs, values))
+        # Python's max drops a NaN that is not first: a NaN entry must give a NaN defect (a
+        # sum that is a number has none)
+        total = sum(values)
+        if total != total and any(map(math.isnan, values)):
+            return math.nan
+        return max(map(abs, values))
 
     @staticmethod
     def choose(k, options):

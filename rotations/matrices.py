@@ -230,6 +230,8 @@ def _defects(xp, *r):
 
 
 def _check_atol(atol) -> None:
+    if type(atol) is float and 0 <= atol < math.inf:  # the common case, in one step
+        return
     if not (
         isinstance(atol, (int, float, np.integer, np.floating))
         and not isinstance(atol, (bool, np.bool_))

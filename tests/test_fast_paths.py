@@ -103,6 +103,32 @@ def test_choice_in_a_short_block_is_argmax_and_choose():
     assert np.array_equal(got, np.choose(expected, options))
 
 
+def test_scalar_argmax_and_maxabs_are_numpys():
+    """PY's argmax is the first of the largest, and maxabs is NaN for any NaN, as numpy's
+    argmax and max of |x| are (a sum that is NaN or inf is looked at entry by entry)."""
+    nan, inf = math.nan, math.inf
+    rng = np.random.default_rng(SEED)
+    cases = [(1.0, 1.0, 0.0, 0.0), (0.0, 2.0, 2.0, 1.0), (-1.0, -1.0, -2.0, -1.0),
+             (inf, -inf, 1.0, 2.0), (1e308, 1e308, -1e308, 0.0), (-0.0, 0.0, -0.0, 0.0),
+             *map(tuple, rng.integers(-2, 3, size=(200, 4)).astype(float))]  # fmt: skip
+    for values in cases:
+        assert PY.argmax(*values) == np.argmax(values), values
+        assert PY.maxabs(*values) == np.max(np.abs(values)), values
+    for values in [(nan, 1.0, 2.0), (1.0, nan, 2.0), (1.0, 2.0, nan), (inf, nan), (nan,)]:
+        assert math.isnan(PY.maxabs(*values)), values
+    assert PY.maxabs(inf, -inf) == inf and PY.maxabs(-inf) == inf
+
+
+def test_is_symbolic_sees_sympy_inside_lists_and_nothing_else():
+    import sympy as sp
+
+    x = sp.Symbol("x")
+    assert _backend.is_symbolic(x) and _backend.is_symbolic(sp.Integer(2))
+    assert _backend.is_symbolic(1.0, [np.ones(3), (2, x)]) and _backend.is_symbolic(True, x)
+    for plain in (np.eye(3), 1.0, 3, True, np.float64(1.0), [1.0, 2], (), "xyz"):
+        assert not _backend.is_symbolic(plain), plain
+
+
 def test_wrap_without_remainder():
     rng = np.random.default_rng(SEED)
     x = np.concatenate(

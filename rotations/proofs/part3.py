@@ -16,6 +16,8 @@ Where an angle is multiplied by a free exponent :math:`t`, the angle becomes a s
 :math:`\varphi` with exactly these two relations.
 """
 
+import functools
+
 import sympy as sp
 
 from .. import axis_angle_to_matrix
@@ -50,16 +52,17 @@ def covers(*names: str) -> tuple:
     return tuple(n for n in names if n in public)
 
 
+@functools.cache  # the same few radicands come back in many identities
+def _canonical(base):
+    num, den = sp.fraction(sp.cancel(sp.together(base)))
+    return sp.factor(sp.expand(num)) / sp.factor(sp.expand(den))
+
+
 def tidy(e):
     """The two exact rewritings of the module docstring, applied to an expression."""
-
-    def canonical(base):
-        num, den = sp.fraction(sp.cancel(sp.together(base)))
-        return sp.factor(sp.expand(num)) / sp.factor(sp.expand(den))
-
     e = sp.sympify(e).replace(
         lambda x: x.is_Pow and x.exp.is_Rational and x.exp.q == 2,
-        lambda x: canonical(x.base) ** x.exp,
+        lambda x: _canonical(x.base) ** x.exp,
     )
     return e.replace(
         lambda x: (
