@@ -29,9 +29,10 @@ a vector entry outside the range, a t out of range. (Where the numpy path rescal
 rotation and computes it again, the second computation may run in the loop.)
 
 The product of two 1-d batches shorter than the threads share is a single call, with no
-check in Python but that the components are ndarrays (not a subclass) of one dimension:
-numba types the arguments at each call, and the code it compiled for any other dtype or
-rank, or for components of other lengths, computes nothing and says so.
+check in Python but that the components are float64 ndarrays (not a subclass, the dtype
+object itself) and the first of each quaternion has one dimension: numba types the
+arguments at each call, and the code it compiled for another rank, or for components of
+other lengths, computes nothing and says so.
 
 The values are the same to the bit (for slerp and an axis and angle, where numpy's float64
 sin, arctan2 and tan are the C library's, as on the x86-64 machine without AVX-512 that the
@@ -114,7 +115,7 @@ overload_method(_MathType, "cos_sin")(
 _MATH = _Math()
 
 for _kernel in (_q._normalized, _q._canonical, _q._slerp_angle, _q._slerp_weights,
-                _backend._cos_sin_of_tan):  # fmt: skip
+                _q._matrix_of, _backend._cos_sin_of_tan):  # fmt: skip
     register_jitable(_kernel)
 # numpy's rules for floats: x / 0 is ±inf or NaN, as in the numpy kernels (not an error)
 _jit = partial(numba.njit, error_model="numpy")
@@ -312,16 +313,15 @@ def _short(a1, b1, c1, d1, a2, b2, c2, d2, out) -> int:
 def product(q, p):
     """The products ``q p`` (a Quaternion), or None: the numpy path computes them."""
     a1, b1, c1, d1, a2, b2, c2, d2 = ins = q.a, q.b, q.c, q.d, p.a, p.b, p.c, p.d
-    # ndarray subclasses (numba would read a masked array's data alone), broadcasts and a
-    # batch the threads share go the general way
+    # ndarray subclasses (numba would read a masked array's data alone), dtypes numba has
+    # no code for (float16, another byte order: an error, or a failed compilation at each
+    # call), broadcasts and a batch the threads share go the general way
     if type(a1) is type(b1) is type(c1) is type(d1) is type(a2) is type(b2) is type(c2) \
-            is type(d2) is np.ndarray and a1.ndim == a2.ndim == 1 \
+            is type(d2) is np.ndarray and a1.dtype is b1.dtype is c1.dtype is d1.dtype \
+            is a2.dtype is b2.dtype is c2.dtype is d2.dtype is _F64 and a1.ndim == a2.ndim == 1 \
             and (n := len(a1)) < _SHARED:  # fmt: skip
         out = np.empty((4, n))
-        try:
-            status = _short(a1, b1, c1, d1, a2, b2, c2, d2, out)  # not *ins: quicker
-        except numba.core.errors.NumbaError:  # an array numba does not take (byte order)
-            status = 2
+        status = _short(a1, b1, c1, d1, a2, b2, c2, d2, out)  # not *ins: quicker
         if status == 1:
             return None
     else:

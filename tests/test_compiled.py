@@ -271,6 +271,9 @@ def test_the_short_product_checks_its_arguments():
         "read-only": (np.broadcast_to(q.a, (12,)), q.b, q.c, q.d),
         "stride 0": (np.lib.stride_tricks.as_strided(q.a, (12,), (0,)), q.b, q.c, q.d),
         "float32": (q.a.astype(np.float32), q.b, q.c, q.d),
+        "float16": (q.a.astype(np.float16), q.b, q.c, q.d),  # numba has no float16
+        "object": (q.a.astype(object), q.b, q.c, q.d),
+        "long double": (q.a.astype(np.longdouble), q.b, q.c, q.d),
         "a shorter component": (q.a[:11], q.b, q.c, q.d),
     }
     for name, comps in cases.items():
@@ -278,7 +281,7 @@ def test_the_short_product_checks_its_arguments():
         for left, right in ((r, p), (p, r)):
             fast = _compiled.product(left, right)
             if name in ("a masked component", "an ndarray subclass", "big-endian", "float32",
-                        "a shorter component"):  # fmt: skip
+                        "float16", "object", "long double", "a shorter component"):  # fmt: skip
                 assert fast is None, name  # the numpy path's
             else:
                 assert fast is not None, name
@@ -286,6 +289,11 @@ def test_the_short_product_checks_its_arguments():
                 if left is p:
                     expected = p * Quaternion.from_array(np.stack(comps, axis=-1))
                 assert np.array_equal(fast.to_array(), expected.to_array()), name
+    kinds = len(_compiled._short.signatures)
+    for _ in range(3):  # dtypes numba cannot take never reach it (no failed compilations)
+        for comps in (cases["big-endian"], cases["float16"], cases["object"]):
+            assert _compiled.product(with_components(q, *comps), p) is None
+    assert len(_compiled._short.signatures) == kinds
     empty = batch(np.empty((0, 4)))
     assert _compiled.product(empty, empty).to_array().shape == (0, 4)
     huge = batch(np.full((3, 4), 1e200))
