@@ -312,30 +312,33 @@ def _short(a1, b1, c1, d1, a2, b2, c2, d2, out) -> int:
 
 def product(q, p):
     """The products ``q p`` (a Quaternion), or None: the numpy path computes them."""
-    a1, b1, c1, d1, a2, b2, c2, d2 = ins = q.a, q.b, q.c, q.d, p.a, p.b, p.c, p.d
+    a1, b1, c1, d1, a2, b2, c2, d2 = q.a, q.b, q.c, q.d, p.a, p.b, p.c, p.d
     # ndarray subclasses (numba would read a masked array's data alone), dtypes numba has
     # no code for (float16, another byte order: an error, or a failed compilation at each
     # call), broadcasts and a batch the threads share go the general way
     if type(a1) is type(b1) is type(c1) is type(d1) is type(a2) is type(b2) is type(c2) \
-            is type(d2) is np.ndarray and a1.dtype is b1.dtype is c1.dtype is d1.dtype \
-            is a2.dtype is b2.dtype is c2.dtype is d2.dtype is _F64 and a1.ndim == a2.ndim == 1 \
+            is type(d2) is _ND and a1.dtype is b1.dtype is c1.dtype is d1.dtype is a2.dtype \
+            is b2.dtype is c2.dtype is d2.dtype is _F64 and a1.ndim == a2.ndim == 1 \
             and (n := len(a1)) < _SHARED:  # fmt: skip
-        out = np.empty((4, n))
+        out = _empty((4, n))
         status = _short(a1, b1, c1, d1, a2, b2, c2, d2, out)  # not *ins: quicker
+        if status == 0:
+            prod = _new(_Quaternion)  # Quaternion._new, one call fewer
+            prod.a, prod.b, prod.c, prod.d, prod.symbolic = out[0], out[1], out[2], out[3], False
+            return prod
         if status == 1:
             return None
-    else:
-        status = 2
-    if status == 2:
-        if not _same(ins):
-            return None
-        flat = [x.reshape(-1) for x in ins]
-        out = np.empty((4, *ins[0].shape))
-        if not _run(_product_loop, [*flat, out.reshape((4, -1))], len(flat[0])):
-            return None
-    prod = object.__new__(_q.Quaternion)  # Quaternion._new, one call fewer
-    prod.a, prod.b, prod.c, prod.d, prod.symbolic = out[0], out[1], out[2], out[3], False
-    return prod
+    ins = [a1, b1, c1, d1, a2, b2, c2, d2]
+    if not _same(ins):
+        return None
+    flat = [x.reshape(-1) for x in ins]
+    out = np.empty((4, *ins[0].shape))
+    if not _run(_product_loop, [*flat, out.reshape((4, -1))], len(flat[0])):
+        return None
+    return _q.Quaternion._new(out[0], out[1], out[2], out[3], False)
+
+
+_ND, _empty, _new, _Quaternion = np.ndarray, np.empty, object.__new__, _q.Quaternion
 
 
 def to_matrix(q) -> np.ndarray | None:

@@ -250,17 +250,19 @@ class Quaternion:
 
     def __mul__(self, other: Any) -> Quaternion:
         """The Hamilton product ``q * p``, or scalar multiplication ``q * s``."""
-        if type(other) is Quaternion and type(self.a) is float and type(other.a) is float:
-            # two single quaternions: Python floats (an inf or NaN makes the sum's product
-            # with 0 NaN; a huge finite sum may too, and then each component is looked at)
-            a, b, c, d = prod = _hamilton(PY, self.a, self.b, self.c, self.d,
-                                          other.a, other.b, other.c, other.d)  # fmt: skip
-            if (a + b + c + d) * 0.0 != 0.0 and not all(map(math.isfinite, prod)):
-                _overflowed("q * p")
-            q = object.__new__(Quaternion)
-            q.a, q.b, q.c, q.d, q.symbolic = a, b, c, d, False
-            return q
-        if not isinstance(other, Quaternion):
+        if type(other) is Quaternion:
+            if type(self.a) is float and type(other.a) is float:
+                # two single quaternions: Python floats (an inf or NaN makes the sum's
+                # product with 0 NaN; a huge finite sum may too, and then each component is
+                # looked at)
+                a, b, c, d = prod = _hamilton(PY, self.a, self.b, self.c, self.d,
+                                              other.a, other.b, other.c, other.d)  # fmt: skip
+                if (a + b + c + d) * 0.0 != 0.0 and not all(map(math.isfinite, prod)):
+                    _overflowed("q * p")
+                q = object.__new__(Quaternion)
+                q.a, q.b, q.c, q.d, q.symbolic = a, b, c, d, False
+                return q
+        elif not isinstance(other, Quaternion):
             return self._scaled(other)
         if _fast is not None:  # the extra's loop: None where it does not apply
             prod = _fast.product(self, other)
