@@ -21,7 +21,8 @@ def is_symbolic(*values: Any) -> bool:
     sympy is imported only when it is needed, so numeric users never pay for it.
     """
     for v in values:
-        if type(v) in _PLAIN:  # the common cases, in one step
+        t = type(v)
+        if t is np.ndarray or t is float or t is int:  # the common cases, in one step
             continue
         if isinstance(v, (list, tuple)):
             if is_symbolic(*v):
@@ -29,9 +30,6 @@ def is_symbolic(*values: Any) -> bool:
         elif type(v).__module__.startswith("sympy"):
             return True
     return False
-
-
-_PLAIN = frozenset((np.ndarray, float, int))
 
 
 def sympy():
@@ -269,8 +267,13 @@ class PY:
 
     @staticmethod
     def wrap(x):
-        """The angle in (-π, π]."""
-        return math.pi - (math.pi - x) % (2.0 * math.pi)
+        """The angle in (-π, π], as :meth:`NP.wrap` computes it (π − (π − x) mod 2π would
+        keep only the digits of x that π has: 1e-10 became 1.00000008e-10)."""
+        turn = 2.0 * math.pi
+        y = x - turn * round(x * (1.0 / turn))  # round, as rint: the nearest, ties to even
+        if y <= -math.pi:
+            y += turn
+        return y - turn if y > math.pi else y
 
     @staticmethod
     def squares_in_range(squares, x, divided: bool):

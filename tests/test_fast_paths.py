@@ -119,6 +119,30 @@ def test_scalar_argmax_and_maxabs_are_numpys():
     assert PY.maxabs(inf, -inf) == inf and PY.maxabs(-inf) == inf
 
 
+def test_scalar_wrap_is_numpys_to_the_bit():
+    """PY.wrap and NP.wrap compute the same angle in (-π, π], small angles exactly."""
+    rng = np.random.default_rng(SEED)
+    x = np.concatenate([rng.uniform(-7, 7, 2000), [0.0, -0.0, 1e-10, -1e-300, 5e-324],
+                        np.pi * np.array([1, -1, 2, -2, 3, -3]), [np.nextafter(np.pi, 0),
+                        np.nextafter(-np.pi, 0)], rng.uniform(-1e6, 1e6, 200)])  # fmt: skip
+    got = np.array([PY.wrap(float(v)) for v in x])
+    assert np.array_equal(got, NP.wrap(x)) and ((got > -np.pi) & (got <= np.pi)).all()
+    assert PY.wrap(1e-10) == 1e-10 and PY.wrap(-np.pi) == np.pi
+
+
+def test_one_matrix_gives_its_batch_angles():
+    """matrix_to_euler of one matrix gives the bits of the same matrix in a batch."""
+    rng = np.random.default_rng(SEED)
+    R = Quaternion.from_array(rng.normal(size=(300, 4))).to_matrix()
+    small = rot.euler_to_matrix([1e-10, 0.2, 0.3], "xyz")
+    R = np.concatenate([R, small[None]])
+    for seq in ("xyz", "ZYX", "zxz", "YXY"):
+        batch = rot.matrix_to_euler(R, seq)
+        single = np.array([rot.matrix_to_euler(m, seq) for m in R])
+        assert np.array_equal(single, batch), seq
+    assert rot.matrix_to_euler(small, "xyz")[0] == pytest.approx(1e-10, rel=1e-12)
+
+
 def test_is_symbolic_sees_sympy_inside_lists_and_nothing_else():
     import sympy as sp
 
@@ -127,6 +151,11 @@ def test_is_symbolic_sees_sympy_inside_lists_and_nothing_else():
     assert _backend.is_symbolic(1.0, [np.ones(3), (2, x)]) and _backend.is_symbolic(True, x)
     for plain in (np.eye(3), 1.0, 3, True, np.float64(1.0), [1.0, 2], (), "xyz"):
         assert not _backend.is_symbolic(plain), plain
+
+    class Meta(type):
+        __hash__ = None  # a type that cannot be hashed is still looked at
+
+    assert not _backend.is_symbolic(Meta("Odd", (float,), {})(1.0))
 
 
 def test_wrap_without_remainder():
