@@ -54,15 +54,32 @@ def _as_real(x: Any, name: str) -> np.ndarray:
     if arr.dtype.kind not in "biuf":
         if arr.dtype.kind == "c":
             raise ValueError(f"{name} must be real numbers, got complex values")
-        if arr.dtype.kind == "O" and any(type(v) is int for v in arr.flat):
+        if arr.dtype.kind == "O" and not all(map(fits_float, arr.flat)):
             raise ValueError(f"{name} has an integer beyond the float range (about 1.8e308)")
         if is_symbolic(x) or arr.dtype.kind == "O" and any(map(is_symbolic, arr.flat)):
             raise ValueError(
                 f"{name} mixes sympy expressions with numbers or arrays; symbolic input is "
                 "taken as single sympy expressions, not as arrays"
             )
+        if arr.dtype.kind == "O" and arr.size:  # numpy keeps a Fraction or a Decimal as is
+            others = [v for v in arr.flat if type(v) not in (int, float, bool)]
+            if not others:  # ints and floats in an object array: numbers all the same
+                return arr.astype(float)
+            raise ValueError(f"{name} must be floats or integers, got a "
+                             f"{type(others[0]).__name__} in {x!r:.80}")  # fmt: skip
         raise ValueError(f"{name} must be real numbers, got {x!r:.80}")
     return arr.astype(float, copy=False)
+
+
+def fits_float(v: Any) -> bool:
+    """False for a Python int beyond the float range, else True."""
+    if type(v) is not int:
+        return True
+    try:
+        float(v)
+    except OverflowError:
+        return False
+    return True
 
 
 _REAL_TYPES = (float, int, np.float64, np.float32, np.int64, np.int32)

@@ -26,6 +26,7 @@ from ._backend import (
     assemble,
     blocked,
     cos_sin,
+    fits_float,
     is_symbolic,
     trailing_shape,
 )
@@ -236,6 +237,7 @@ def _check_atol(atol) -> None:
         isinstance(atol, (int, float, np.integer, np.floating))
         and not isinstance(atol, (bool, np.bool_))
         and 0 <= atol < math.inf
+        and fits_float(atol)  # as a float, which the batches use
     ):
         raise ValueError(f"atol must be a finite number >= 0, got {atol!r}")
 

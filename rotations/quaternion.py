@@ -303,6 +303,8 @@ class Quaternion:
             s = as_finite(s, "scalar")
             if s.ndim == 0:
                 s = float(s)
+        elif not is_symbolic(s):
+            s = _symbolic_scalar(s, "scalar")
         with kernel_errors(invalid=True):
             scaled = self._like(s * self.a, s * self.b, s * self.c, s * self.d)
         return _finite(scaled, "s * q")
@@ -311,6 +313,8 @@ class Quaternion:
         """Division by a nonzero scalar."""
         if isinstance(s, Quaternion):
             raise TypeError("q / p is ambiguous for quaternions; write q * p.inverse()")
+        if self.symbolic and not is_symbolic(s):
+            s = _symbolic_scalar(s, "divisor")  # exact: q / 2 is q · 1/2, not q · 0.5
         if not is_symbolic(s):
             s = as_finite(s, "divisor")
             if np.any(s == 0):
@@ -1019,6 +1023,24 @@ def _from_matrices(entries, shape, atol, R, then=None, count=4, soa=True):
     if failed:
         raise failed[0]
     return out
+
+
+def _symbolic_scalar(s, name: str):
+    """A number for a symbolic quaternion, as the sympy number it is (2 stays exact), or a
+    ValueError: strings, sequences, arrays of more than one number, NaN, inf, complex."""
+    sp = sympy()
+    from sympy.core.sympify import _sympify
+
+    try:
+        e = _sympify(s)  # strict: no parsing of strings
+    except sp.SympifyError:
+        e = None
+    if not isinstance(e, sp.Expr) or e.is_finite is not True or e.is_extended_real is not True:
+        raise ValueError(
+            f"{name} of a symbolic quaternion must be one finite real number or sympy "
+            f"expression, got {s!r:.80}"
+        )
+    return e
 
 
 def _symbolic_vector(v, name: str) -> list:

@@ -7,6 +7,7 @@ import sys
 import textwrap
 import threading
 import warnings
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -193,6 +194,23 @@ def test_empty_batches_give_empty_results(call, shape):
         (lambda: Quaternion.from_matrix(sp.eye(3)), ValueError, "needs numbers"),
         (lambda: rot.axis_angle_to_matrix([0, 0, 0], 1.0), ValueError, "zero length"),
         (lambda: rot.axis_angle_to_matrix([5e-324, 0, 0], 1.0) * 0 + 1, None, None),
+        (
+            lambda: Quaternion.from_matrix(np.stack([np.eye(3)] * 2), atol=10**400),
+            ValueError,
+            "atol must be",
+        ),
+        (lambda: rot.matrix_to_euler(np.eye(3), "xyz", atol=10**400), ValueError, "atol must be"),
+        (
+            lambda: rot.euler_to_matrix([Fraction(1, 2), 0, 0], "xyz"),
+            ValueError,
+            "must be floats or integers, got a Fraction",
+        ),
+        (
+            lambda: rot.euler_to_matrix(np.array([0.5, 0, None], dtype=object), "xyz"),
+            ValueError,
+            "got a NoneType",
+        ),
+        (lambda: rot.euler_to_matrix([10**400, 0, 0], "xyz"), ValueError, "beyond the float"),
     ],
 )
 def test_errors_name_the_problem(call, exc, message):
@@ -201,6 +219,30 @@ def test_errors_name_the_problem(call, exc, message):
         return
     with pytest.raises(exc, match=message):
         call()
+
+
+@pytest.mark.parametrize("s", ["x", [1, 2], None, np.ones(2), math.nan, math.inf, 1j, True])
+def test_a_symbolic_quaternion_is_scaled_by_one_real_number(s):
+    q = Quaternion(sp.Symbol("a"), 0, 0, 1)
+    for call in (lambda: q * s, lambda: s * q, lambda: q / s):
+        with pytest.raises(ValueError, match="one finite real number or sympy expression"):
+            call()
+
+
+def test_a_symbolic_quaternion_is_scaled_exactly():
+    a, t = sp.symbols("a t")
+    q = Quaternion(a, 0, 0, 1)
+    assert (q / 2).components() == (a / 2, 0, 0, sp.Rational(1, 2))
+    assert (q * Fraction(1, 3)).components() == (a / 3, 0, 0, sp.Rational(1, 3))
+    assert (2 * q).components() == (2 * a, 0, 0, 2) and (q / t).components()[0] == a / t
+    with pytest.raises(ZeroDivisionError):
+        q / 0
+
+
+def test_an_object_array_of_ints_and_floats_is_numbers():
+    angles = np.array([1, 0.5, 0], dtype=object)
+    assert np.array_equal(rot.euler_to_matrix(angles, "xyz"),
+                          rot.euler_to_matrix([1.0, 0.5, 0.0], "xyz"))  # fmt: skip
 
 
 def test_default_tolerances_agree():
