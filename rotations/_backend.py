@@ -62,7 +62,7 @@ def _as_real(x: Any, name: str) -> np.ndarray:
                 "taken as single sympy expressions, not as arrays"
             )
         if arr.dtype.kind == "O" and arr.size:  # numpy keeps a Fraction or a Decimal as is
-            others = [v for v in arr.flat if type(v) not in (int, float, bool)]
+            others = [v for v in arr.flat if not isinstance(v, _NUMBERS)]
             if not others:  # ints and floats in an object array: numbers all the same
                 return arr.astype(float)
             raise ValueError(f"{name} must be floats or integers, got a "
@@ -83,6 +83,7 @@ def fits_float(v: Any) -> bool:
 
 
 _REAL_TYPES = (float, int, np.float64, np.float32, np.int64, np.int32)
+_NUMBERS = (int, float, np.integer, np.floating, np.bool_)  # bool is an int
 _F64 = np.dtype(float)
 
 
@@ -286,8 +287,12 @@ class PY:
     def wrap(x):
         """The angle in (-π, π], as :meth:`NP.wrap` computes it (π − (π − x) mod 2π would
         keep only the digits of x that π has: 1e-10 became 1.00000008e-10)."""
+        if not math.isfinite(x):
+            return math.nan
         turn = 2.0 * math.pi
-        y = x - turn * round(x * (1.0 / turn))  # round, as rint: the nearest, ties to even
+        # the nearest integer, ties to even, with the sign of x (rint(-0.3) is -0.0)
+        k = math.copysign(round(x * (1.0 / turn)), x)
+        y = x - turn * k
         if y <= -math.pi:
             y += turn
         return y - turn if y > math.pi else y

@@ -302,11 +302,11 @@ def _product_short_typed(a1, b1, c1, d1, a2, b2, c2, d2, out):
     return impl
 
 
-@_jit
+@_loop  # without the GIL, as the loop it calls: Python threads multiply at the same time
 def _short(a1, b1, c1, d1, a2, b2, c2, d2, out) -> int:
     """_product_short, compiled for each kind of arguments at its first call: numba's own
-    check of their types, at every call, picks the code (so no check here is repeated in
-    Python)."""
+    typing of them, at every call, picks the code (the caller has checked in Python only
+    what numba cannot: the class, the dtype, and the rank of the first components)."""
     return _product_short(a1, b1, c1, d1, a2, b2, c2, d2, out)
 
 

@@ -26,7 +26,6 @@ from ._backend import (
     assemble,
     blocked,
     cos_sin,
-    fits_float,
     is_symbolic,
     trailing_shape,
 )
@@ -233,13 +232,19 @@ def _defects(xp, *r):
 def _check_atol(atol) -> None:
     if type(atol) is float and 0 <= atol < math.inf:  # the common case, in one step
         return
-    if not (
+    ok = (
         isinstance(atol, (int, float, np.integer, np.floating))
         and not isinstance(atol, (bool, np.bool_))
         and 0 <= atol < math.inf
-        and fits_float(atol)  # as a float, which the batches use
-    ):
-        raise ValueError(f"atol must be a finite number >= 0, got {atol!r}")
+    )
+    if ok:  # and as a float, which the batches use (10**400 or a long double 1e400 is not)
+        try:
+            with np.errstate(over="ignore"):
+                ok = math.isfinite(float(atol))
+        except OverflowError:
+            ok = False
+    if not ok:
+        raise ValueError(f"atol must be a finite number >= 0 (as a float), got {atol!r:.80}")
 
 
 def _raise_defects(err, det, atol: float, R, name: str = "R") -> None:

@@ -297,14 +297,14 @@ class Quaternion:
         return self._scaled(other)
 
     def _scaled(self, s: Any) -> Quaternion:
-        if is_symbolic(s) and not self.symbolic:
-            return Quaternion(*(s * x for x in self.components()))
-        if not self.symbolic:
+        if self.symbolic or is_symbolic(s):
+            s = _symbolic_scalar(s, "scalar")
+            if not self.symbolic:
+                return Quaternion(*(s * x for x in self.components()))
+        else:
             s = as_finite(s, "scalar")
             if s.ndim == 0:
                 s = float(s)
-        elif not is_symbolic(s):
-            s = _symbolic_scalar(s, "scalar")
         with kernel_errors(invalid=True):
             scaled = self._like(s * self.a, s * self.b, s * self.c, s * self.d)
         return _finite(scaled, "s * q")
@@ -313,7 +313,7 @@ class Quaternion:
         """Division by a nonzero scalar."""
         if isinstance(s, Quaternion):
             raise TypeError("q / p is ambiguous for quaternions; write q * p.inverse()")
-        if self.symbolic and not is_symbolic(s):
+        if self.symbolic or is_symbolic(s):
             s = _symbolic_scalar(s, "divisor")  # exact: q / 2 is q · 1/2, not q · 0.5
         if not is_symbolic(s):
             s = as_finite(s, "divisor")
@@ -1026,8 +1026,9 @@ def _from_matrices(entries, shape, atol, R, then=None, count=4, soa=True):
 
 
 def _symbolic_scalar(s, name: str):
-    """A number for a symbolic quaternion, as the sympy number it is (2 stays exact), or a
-    ValueError: strings, sequences, arrays of more than one number, NaN, inf, complex."""
+    """A scalar of a symbolic quaternion, or a sympy scalar of any, as sympy reads it (2
+    stays exact), or a ValueError: strings, sequences, arrays of one or more dimensions,
+    matrices, booleans, NaN, an infinity, a complex number (a symbol may be anything)."""
     sp = sympy()
     from sympy.core.sympify import _sympify
 
@@ -1035,7 +1036,8 @@ def _symbolic_scalar(s, name: str):
         e = _sympify(s)  # strict: no parsing of strings
     except sp.SympifyError:
         e = None
-    if not isinstance(e, sp.Expr) or e.is_finite is not True or e.is_extended_real is not True:
+    if (not isinstance(e, sp.Expr) or e.has(sp.nan, sp.zoo) or e.is_finite is False
+            or e.is_extended_real is False):  # fmt: skip
         raise ValueError(
             f"{name} of a symbolic quaternion must be one finite real number or sympy "
             f"expression, got {s!r:.80}"

@@ -240,17 +240,17 @@ def test_broadcasts_strided_and_read_only_components():
         assert_same(op, frozen, long[1::3], v)
 
 
-def test_the_short_product_checks_its_arguments():
+def test_the_short_product_checks_its_arguments(monkeypatch):
     """A product of 1-d batches shorter than a shared one goes through a loop compiled for
-    float64 arrays alone; every other kind of component goes the general way or to numpy."""
+    float64 arrays alone; every other kind of component goes the general way or to numpy,
+    and a dtype that numba cannot compile for never reaches it."""
     rng = np.random.default_rng(SEED)
     x = rng.normal(size=(2, 12, 4))
     q, p = batch(x[0]), batch(x[1])
-    assert TAKEN["product"](q, p, None) is not None
-    contiguous = "(" + ", ".join(["Array(float64, 1, 'C', False, aligned=True)"] * 8)
-    assert contiguous + ", Array(float64, 2, 'C', False, aligned=True))" in [
-        str(sig) for sig in _compiled._short.signatures
-    ]  # the product went the short way
+    short, calls = _compiled._short, []
+    monkeypatch.setattr(_compiled, "_short", lambda *args: calls.append(args) or short(*args))
+    assert TAKEN["product"](q, p, None) is not None and len(calls) == 1  # the short way
+    assert short.targetoptions["nogil"]  # as the loops: Python threads multiply at once
 
     def with_components(q, *comps):
         out = Quaternion.from_array(q.to_array())
@@ -289,11 +289,10 @@ def test_the_short_product_checks_its_arguments():
                 if left is p:
                     expected = p * Quaternion.from_array(np.stack(comps, axis=-1))
                 assert np.array_equal(fast.to_array(), expected.to_array()), name
-    kinds = len(_compiled._short.signatures)
-    for _ in range(3):  # dtypes numba cannot take never reach it (no failed compilations)
-        for comps in (cases["big-endian"], cases["float16"], cases["object"]):
-            assert _compiled.product(with_components(q, *comps), p) is None
-    assert len(_compiled._short.signatures) == kinds
+    calls.clear()
+    for name in ("big-endian", "float16", "object", "long double", "float32"):
+        assert _compiled.product(with_components(q, *cases[name]), p) is None
+    assert not calls  # (numba failed a compilation at each call, or crashed on float16)
     empty = batch(np.empty((0, 4)))
     assert _compiled.product(empty, empty).to_array().shape == (0, 4)
     huge = batch(np.full((3, 4), 1e200))

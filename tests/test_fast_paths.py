@@ -105,7 +105,7 @@ def test_choice_in_a_short_block_is_argmax_and_choose():
 
 def test_scalar_argmax_and_maxabs_are_numpys():
     """PY's argmax is the first of the largest, and maxabs is NaN for any NaN, as numpy's
-    argmax and max of |x| are (a sum that is NaN or inf is looked at entry by entry)."""
+    argmax and max of |x| are (maxabs looks at each entry when their sum is NaN)."""
     nan, inf = math.nan, math.inf
     rng = np.random.default_rng(SEED)
     cases = [(1.0, 1.0, 0.0, 0.0), (0.0, 2.0, 2.0, 1.0), (-1.0, -1.0, -2.0, -1.0),
@@ -126,8 +126,13 @@ def test_scalar_wrap_is_numpys_to_the_bit():
                         np.pi * np.array([1, -1, 2, -2, 3, -3]), [np.nextafter(np.pi, 0),
                         np.nextafter(-np.pi, 0)], rng.uniform(-1e6, 1e6, 200)])  # fmt: skip
     got = np.array([PY.wrap(float(v)) for v in x])
-    assert np.array_equal(got, NP.wrap(x)) and ((got > -np.pi) & (got <= np.pi)).all()
+    expected = NP.wrap(x)
+    assert np.array_equal(got, expected) and ((got > -np.pi) & (got <= np.pi)).all()
+    assert np.array_equal(np.signbit(got), np.signbit(expected))  # -0.0 gives 0.0, as numpy
     assert PY.wrap(1e-10) == 1e-10 and PY.wrap(-np.pi) == np.pi
+    with np.errstate(invalid="ignore"):
+        assert all(math.isnan(PY.wrap(v)) and np.isnan(NP.wrap(np.array(v)))
+                   for v in (math.inf, -math.inf, math.nan))  # fmt: skip
 
 
 def test_one_matrix_gives_its_batch_angles():

@@ -2,6 +2,7 @@
 empty batches, threads and fork, and errors that explain themselves."""
 
 import math
+import operator
 import subprocess
 import sys
 import textwrap
@@ -221,12 +222,24 @@ def test_errors_name_the_problem(call, exc, message):
         call()
 
 
-@pytest.mark.parametrize("s", ["x", [1, 2], None, np.ones(2), math.nan, math.inf, 1j, True])
-def test_a_symbolic_quaternion_is_scaled_by_one_real_number(s):
-    q = Quaternion(sp.Symbol("a"), 0, 0, 1)
-    for call in (lambda: q * s, lambda: s * q, lambda: q / s):
-        with pytest.raises(ValueError, match="one finite real number or sympy expression"):
-            call()
+X = sp.Symbol("x")
+
+
+@pytest.mark.parametrize("s", ["x", [1, 2], None, np.ones(2), np.ones(1), math.nan, math.inf,
+                               1j, True, sp.oo, -sp.oo, sp.zoo, sp.nan, sp.I, [X], (X, 1),
+                               sp.true, sp.Matrix([1, 2]), X + sp.nan])  # fmt: skip
+def test_a_quaternion_is_scaled_by_one_real_number_or_expression(s):
+    """By a symbolic quaternion, and by a sympy scalar for any quaternion: a ValueError for
+    anything but one number or expression that may be real and finite."""
+    for q in (Quaternion(sp.Symbol("a"), 0, 0, 1), Quaternion(1.0, 0, 0, 1)):
+        if not (q.symbolic or _backend.is_symbolic(s)):
+            continue  # numbers by numbers: test_errors_name_the_problem and others
+        calls = [operator.mul, operator.truediv]
+        if not isinstance(s, (sp.logic.boolalg.Boolean, sp.MatrixBase)):
+            calls.append(lambda q, s: s * q)  # (a sympy boolean or matrix raises on its own)
+        for call in calls:
+            with pytest.raises(ValueError, match="one finite real number or sympy expression"):
+                call(q, s)
 
 
 def test_a_symbolic_quaternion_is_scaled_exactly():
