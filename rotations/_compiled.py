@@ -28,7 +28,7 @@ whole batch once for nothing, a non-finite product, a zero, huge or tiny quatern
 a vector entry outside the range, a t out of range. (Where the numpy path rescales a
 rotation and computes it again, the second computation may run in the loop.)
 
-The product of two 1-d batches shorter than the threads share is a single call, with no
+The product of two 1-d batches of fewer than 4096 items is a single call, with no
 check in Python but that the components are float64 ndarrays (not a subclass, the dtype
 object itself) and the first of each quaternion has one dimension: numba types the
 arguments at each call, and the code it compiled for another rank, or for components of
@@ -281,7 +281,7 @@ _SHARED = 4 * _backend.BLOCK  # the least batch the threads share (2 BLOCK items
 
 
 def _product_short(a1, b1, c1, d1, a2, b2, c2, d2, out) -> int:
-    """The products of 1-d float64 batches into ``out`` (4, n): 0, or 1 where a product
+    """The products of short 1-d float64 batches into ``out`` (4, n): 0, or 1 where a product
     is not finite, or 2, nothing computed: the arrays are of another kind or length."""
 
 
@@ -302,7 +302,7 @@ def _product_short_typed(a1, b1, c1, d1, a2, b2, c2, d2, out):
     return impl
 
 
-@_loop  # without the GIL, as the loop it calls: Python threads multiply at the same time
+@_jit  # with the GIL (releasing it costs more than these few items take)
 def _short(a1, b1, c1, d1, a2, b2, c2, d2, out) -> int:
     """_product_short, compiled for each kind of arguments at its first call: numba's own
     typing of them, at every call, picks the code (the caller has checked in Python only
@@ -315,11 +315,12 @@ def product(q, p):
     a1, b1, c1, d1, a2, b2, c2, d2 = q.a, q.b, q.c, q.d, p.a, p.b, p.c, p.d
     # ndarray subclasses (numba would read a masked array's data alone), dtypes numba has
     # no code for (float16, another byte order: an error, or a failed compilation at each
-    # call), broadcasts and a batch the threads share go the general way
+    # call), broadcasts and batches of _SHORT or more (computed without the GIL, so that
+    # Python threads multiply at the same time) go the general way
     if type(a1) is type(b1) is type(c1) is type(d1) is type(a2) is type(b2) is type(c2) \
             is type(d2) is _ND and a1.dtype is b1.dtype is c1.dtype is d1.dtype is a2.dtype \
             is b2.dtype is c2.dtype is d2.dtype is _F64 and a1.ndim == a2.ndim == 1 \
-            and (n := len(a1)) < _SHARED:  # fmt: skip
+            and (n := len(a1)) < _SHORT:  # fmt: skip
         out = _empty((4, n))
         status = _short(a1, b1, c1, d1, a2, b2, c2, d2, out)  # not *ins: quicker
         if status == 0:
@@ -339,6 +340,7 @@ def product(q, p):
 
 
 _ND, _empty, _new, _Quaternion = np.ndarray, np.empty, object.__new__, _q.Quaternion
+_SHORT = 4096  # the items of a short product: at most about 10 µs with the GIL held
 
 
 def to_matrix(q) -> np.ndarray | None:

@@ -250,7 +250,10 @@ def test_the_short_product_checks_its_arguments(monkeypatch):
     short, calls = _compiled._short, []
     monkeypatch.setattr(_compiled, "_short", lambda *args: calls.append(args) or short(*args))
     assert TAKEN["product"](q, p, None) is not None and len(calls) == 1  # the short way
-    assert short.targetoptions["nogil"]  # as the loops: Python threads multiply at once
+    n = _compiled._SHORT
+    long = batch(rng.normal(size=(n, 4)))
+    assert TAKEN["product"](long, long, None) is not None and len(calls) == 1  # the loop's
+    assert _compiled._product_loop.targetoptions["nogil"]  # so threads multiply at once
 
     def with_components(q, *comps):
         out = Quaternion.from_array(q.to_array())
