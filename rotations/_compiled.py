@@ -41,7 +41,7 @@ tests then allow 4 ulps); the memory layout of a result is not promised (the com
 a product are the rows of one C array here, while the numpy path's layout varies with the
 batch size).
 
-The loops are compiled in each process at their first call (0.5 to 1.2 s each in the last
+The loops are compiled in each process at their first call (0.5 to 1.3 s each in the last
 run of ``benchmarks/run.py``), and again at the first call with another kind of array
 (strided or read-only) or another mix of single and batch inputs; not cached on disk:
 numba's cache would not see a change in the kernels of ``quaternion.py``, ``axis_angle.py``
