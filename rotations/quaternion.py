@@ -1039,8 +1039,7 @@ def _symbolic_scalar(s, name: str):
     if (not isinstance(e, sp.Expr) or e.has(sp.nan, sp.zoo) or e.is_finite is False
             or e.is_extended_real is False):  # fmt: skip
         raise ValueError(
-            f"{name} of a symbolic quaternion must be one finite real number or sympy "
-            f"expression, got {s!r:.80}"
+            f"{name} must be one finite real number or sympy expression, got {s!r:.80}"
         )
     return e
 
