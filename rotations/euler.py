@@ -52,22 +52,15 @@ class GimbalLockWarning(UserWarning):
     """The middle angle is at a singularity, so the outer two are not unique."""
 
 
-@functools.cache
-def _parse_known(seq: str) -> tuple[str, bool]:
-    return _parse_checked(seq)
-
-
 def _parse(seq: str) -> tuple[str, bool]:
     """Lowercase axes and whether the sequence is extrinsic; ValueError if malformed."""
-    if type(seq) is str and len(seq) == 3:
-        return _parse_known(seq)  # a valid sequence is checked once, an invalid one raises
-    return _parse_checked(seq)
+    return _sequence(seq)[:2]
 
 
 def _sequence(seq: str) -> tuple[str, bool, tuple[int, int, int]]:
-    """:func:`_parse` and the :func:`_order` of the product, in one step for a valid one."""
+    """:func:`_parse`, and the :func:`_order` of the product."""
     if type(seq) is str and len(seq) == 3:
-        return _sequence_known(seq)
+        return _sequence_known(seq)  # a valid sequence is checked once, an invalid one raises
     return _sequence_known.__wrapped__(seq)
 
 
