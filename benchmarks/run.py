@@ -109,7 +109,10 @@ q, v = Quaternion.from_array(np.random.default_rng(0).normal(size=(5, 4))), np.o
 for name, call in [("product", lambda: q * q), ("to_matrix", q.to_matrix),
                    ("rotate", lambda: q.rotate(v)),
                    ("slerp", lambda: rotations.slerp(q, q, v[:, 0])),
-                   ("axis_angle", lambda: rotations.axis_angle_to_matrix(v, v[:, 0]))]:
+                   ("axis_angle", lambda: rotations.axis_angle_to_matrix(v, v[:, 0])),
+                   ("matrix_to_euler", lambda: rotations.matrix_to_euler(q.to_matrix(), "xyz")),
+                   ("matrix_to_euler_one",
+                    lambda: rotations.matrix_to_euler(q[0].to_matrix(), "xyz"))]:
     t = time.perf_counter()
     call()
     out[name + "_first_call_s"] = time.perf_counter() - t
@@ -357,7 +360,7 @@ def operations() -> list[Operation]:
     )  # fmt: skip
     op(
         "matrix → euler xyz", "angles", 12,
-        _ours(lambda d: d["M"], lambda M: rot.matrix_to_euler(M, "xyz")),
+        _ours(lambda d: d["M"], lambda M: rot.matrix_to_euler(M, "xyz"), compiled=True),
         *peers(
             scipy=Case("scipy", lambda d: d["M"],
                        lambda M: Rotation.from_matrix(M).as_euler("xyz")),
@@ -638,6 +641,8 @@ def rows_of(ops, results, sizes) -> list[dict]:
                 if plain:
                     best = min(plain, key=plain.get)
                     row["fastest_plain_peer"], row["ratio_fastest_plain"] = best, ours / plain[best]
+                    row["ratio_fastest_plain_extra"] = (row.get("ours_compiled_s", ours)
+                                                        / plain[best])  # fmt: skip
             if (o.name, FLOOR) in times:
                 row["floor_s"] = times[(o.name, FLOOR)]
                 row["floor_multiple"] = ours / row["floor_s"]
@@ -726,6 +731,9 @@ def targets(main_ops, get, sizes) -> list[str]:
                 )
     if 1 in sizes:
         check("N = 1: ≤ 1.0 × the fastest pure-Python/NumPy peer", 1, "ratio_fastest_plain", 1.0)
+        if extra:
+            check("N = 1, compiled extra: ≤ 1.0 × the fastest pure-Python/NumPy peer", 1,
+                  "ratio_fastest_plain_extra", 1.0)  # fmt: skip
         r = get.get(("product", 1))
         if r:
             us = r["ours_s"] * 1e6
@@ -823,12 +831,13 @@ def summary(ops, rows, meta) -> str:
             "## What the compiled extra costs",
             "",
             "In a fresh process, the best of three: importing numpy and rotations, and the "
-            "first call of each operation on a batch of 5 (with the extra, the call that "
-            "compiles its loop).",
+            "first call of each operation on a batch of 5, or on one matrix in the last "
+            "column (with the extra, the call that compiles its loop; matrix → Euler after "
+            "the first quaternion → matrix).",
             "",
             "| | import | first product | first quaternion → matrix | first rotate | first slerp "
-            "| first axis–angle → matrix |",
-            "|---|---|---|---|---|---|---|",
+            "| first axis–angle → matrix | first matrix → Euler | first single matrix → Euler |",
+            "|---|---|---|---|---|---|---|---|---|",
         ]
 
         def secs(x):
@@ -837,7 +846,8 @@ def summary(ops, rows, meta) -> str:
         for name, c in (("plain numpy", plain), ("`ROTATIONS_COMPILED=1`", comp)):
             keys = ("import_s", "product_first_call_s", "to_matrix_first_call_s",
                     "rotate_first_call_s", "slerp_first_call_s",
-                    "axis_angle_first_call_s")  # fmt: skip
+                    "axis_angle_first_call_s", "matrix_to_euler_first_call_s",
+                    "matrix_to_euler_one_first_call_s")  # fmt: skip
             cells = (secs(c[k]) if k in c else "–" for k in keys)  # "–": not measured then
             lines.append(f"| {name} | " + " | ".join(cells) + " |")
     lines += [

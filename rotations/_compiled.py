@@ -5,28 +5,31 @@ turns it on (it then needs numba: ``pip install -e ".[compiled]"`` in the reposi
 numpy kernels stay the default and the reference; the tests run both and compare them.
 
 What is compiled is the kernels themselves, ``_hamilton``, ``_matrix_entries``,
-``_rotated``, ``_slerp`` and ``_rodrigues`` (the ones the catalogue proves), called element
-by element in a loop instead of once per block on arrays; so a product, a matrix, a rotated
-vector, a slerp or the matrix of an axis and angle costs no numpy arithmetic, only the
-allocation of its result. In compiled code their ``xp`` is one number at a time, computed
-as the numpy namespace computes it: the C library's sqrt, sin, atan2 and tan, and the
-cosine and sine from the tangent of the half angle.
+``_rotated``, ``_slerp`` and ``_rodrigues``, and for ``matrix_to_euler`` ``_defects``,
+``_shepperd``, ``_canonical`` and ``_euler_angles`` (the ones the catalogue proves), called
+element by element in a loop instead of once per block on arrays; so a product, a matrix, a
+rotated vector, a slerp, the matrix of an axis and angle or the Euler angles of a matrix
+cost no numpy arithmetic, only the allocation of the result. In compiled code their ``xp``
+is one number at a time, computed as the numpy namespace computes it: the C library's sqrt,
+sin, atan2 and tan, and the cosine and sine from the tangent of the half angle.
 
-Only the common case is compiled: float64 arrays of one shape (for slerp, q0, q1 and t
-each a single one, Python floats, or a batch of that shape, the short way only, and not two
+Only the common case is compiled: float64 arrays of one shape (for slerp, q0, q1 and t each
+a single one, Python floats, or a batch of that shape, the short way only, and not two
 single keys with a t of a block (32768) or more, where the numpy path, which finds their
 angle once instead of per item, is quicker; for an axis and angle, one Python float angle
-may go with a batch of axes). Then, for the product, finite results; for the others, |q|²
-(or |axis|²) within the range that needs no rescaling; for a rotation, also components and
+may go with a batch of axes; for Euler angles, one float64 matrix or a batch of any strides,
+in any of the 24 sequences). Then, for the product, finite results; for the others, |q|² (or
+|axis|²) within the range that needs no rescaling; for a rotation, also components and
 vector entries that are 0 or within [2⁻¹²⁰, 2¹²⁰] in size, where no product in the kernel
 under- or overflows (the numpy path would otherwise rescale); for slerp, a finite t of at
 most 2⁵² in size. In compiled code ``_scaled`` is the in-range case alone: f = 1, and NaN
 for |x|² out of range, which the loop reports. Anything else goes to the numpy path, with
 the same results and errors as without the extra: other broadcasts, lists, other dtypes
-(turned away before any loop runs), or, found by the loop, which has then computed the
-whole batch once for nothing, a non-finite product, a zero, huge or tiny quaternion or axis,
-a vector entry outside the range, a t out of range. (Where the numpy path rescales a
-rotation and computes it again, the second computation may run in the loop.)
+(turned away before any loop runs), or, found by the loop, which has then computed the whole
+batch once for nothing, a non-finite product, a zero, huge or tiny quaternion or axis, a
+vector entry outside the range, a t out of range, a matrix that is not a rotation within
+``atol`` (the loop stops at the first; the numpy path names what is wrong). (Where the numpy
+path rescales a rotation and computes it again, the second computation may run in the loop.)
 
 The product of two 1-d batches of fewer than 4096 items is a single call, with no
 check in Python but that the components are float64 ndarrays (not a subclass, the dtype
@@ -34,12 +37,12 @@ object itself) and the first of each quaternion has one dimension: numba types t
 arguments at each call, and the code it compiled for another rank, or for components of
 other lengths, computes nothing and says so.
 
-The values are the same to the bit (for slerp and an axis and angle, where numpy's float64
-sin, arctan2 and tan are the C library's, as on the x86-64 machine without AVX-512 that the
-tests ran on; numpy's own loops for other processors may differ in the last bit, and the
-tests then allow 4 ulps); the memory layout of a result is not promised (the components of
-a product are the rows of one C array here, while the numpy path's layout varies with the
-batch size).
+The values are the same to the bit (for slerp, an axis and angle and Euler angles, where
+numpy's float64 sin, arctan2 and tan are the C library's, as on the x86-64 machine without
+AVX-512 that the tests ran on; numpy's own loops for other processors may differ in the last
+bit, and the tests then allow 4 ulps); the memory layout of a result is not promised (the
+components of a product are the rows of one C array here, while the numpy path's layout
+varies with the batch size).
 
 The loops are compiled in each process at their first call (0.5 to 1.3 s each in the last
 run of ``benchmarks/run.py``), and again at the first call with another kind of array
@@ -60,6 +63,7 @@ from numba.core.imputils import lower_constant
 from numba.extending import (
     models,
     overload,
+    overload_attribute,
     overload_method,
     register_jitable,
     register_model,
@@ -68,9 +72,11 @@ from numba.extending import (
 
 from . import _backend
 from . import axis_angle as _axis_angle
+from . import euler as _euler
+from . import matrices as _matrices
 from . import quaternion as _q
 
-__all__ = ["axis_angle_to_matrix", "product", "rotate", "slerp", "to_matrix"]
+__all__ = ["axis_angle_to_matrix", "matrix_to_euler", "product", "rotate", "slerp", "to_matrix"]
 
 _TINY = _backend._TINY
 _LO, _HI = 2.0**-120, 2.0**120  # rotate: |entries| in which no product under- or overflows
@@ -112,10 +118,53 @@ overload_method(_MathType, "any")(lambda xp, x: lambda xp, x: bool(x))
 overload_method(_MathType, "cos_sin")(
     lambda xp, x: lambda xp, x: _backend._cos_sin_of_tan(math.tan(x * 0.5))
 )
+overload_attribute(_MathType, "pi")(lambda xp: lambda xp: math.pi)
+overload_method(_MathType, "choose")(lambda xp, k, options: lambda xp, k, options: options[k])
+
+
+@overload_method(_MathType, "argmax")
+def _argmax(xp, v0, v1, v2, v3):  # the first of the largest (finite here), as np.argmax
+    def impl(xp, v0, v1, v2, v3):
+        k, best = 0, v0
+        if v1 > best:
+            k, best = 1, v1
+        if v2 > best:
+            k, best = 2, v2
+        return 3 if v3 > best else k
+
+    return impl
+
+
+@overload_method(_MathType, "maxabs")
+def _maxabs(xp, v0, v1, v2, v3, v4, v5):  # NaN if any is NaN, as np.maximum
+    def impl(xp, v0, v1, v2, v3, v4, v5):
+        m = abs(v0)
+        for v in (v1, v2, v3, v4, v5):
+            x = abs(v)
+            if x > m or x != x:  # (a NaN m stays)
+                m = x
+        return m
+
+    return impl
+
+
+@overload_method(_MathType, "wrap")
+def _wrap(xp, x):
+    def impl(xp, x):  # NP.wrap's arithmetic
+        turn = 2.0 * math.pi
+        y = x - turn * np.rint(x * (1.0 / turn))
+        if y <= -math.pi:
+            y = y + turn
+        return y - turn if y > math.pi else y
+
+    return impl
+
+
 _MATH = _Math()
 
 for _kernel in (_q._normalized, _q._canonical, _q._slerp_angle, _q._slerp_weights,
-                _q._matrix_of, _backend._cos_sin_of_tan):  # fmt: skip
+                _q._matrix_of, _q._shepperd, _backend._cos_sin_of_tan, _matrices._gram,
+                _matrices._det, _matrices._defects, _euler._half_angle_parts):  # fmt: skip
     register_jitable(_kernel)
 # numpy's rules for floats: x / 0 is ±inf or NaN, as in the numpy kernels (not an error)
 _jit = partial(numba.njit, error_model="numpy")
@@ -125,6 +174,7 @@ _matrix_entries = _jit(_q._matrix_entries)
 _rotated = _jit(_q._rotated)
 _slerp = _jit(_q._slerp)
 _rodrigues = _jit(_axis_angle._rodrigues)
+_euler_angles = _jit(_euler._euler_angles)
 
 
 def _at(x, i):
@@ -238,12 +288,55 @@ def _rodrigues_loop(w, theta, out, lo, hi) -> bool:
     return ok
 
 
+# matrix_to_euler: the 24 sequences by number (quicker to pass than the plan, a tuple)
+_SEQUENCES = [*_euler.SEQUENCES, *(seq.upper() for seq in _euler.SEQUENCES)]
+_CODES = {seq: k for k, seq in enumerate(_SEQUENCES)}
+_PLANS = tuple(_euler._plan(*_euler._parse(seq)) for seq in _SEQUENCES)
+_EXTRINSIC = tuple(_euler._parse(seq)[1] for seq in _SEQUENCES)
+
+
+@_jit(inline="always")
+def _euler_of(r, code, atol) -> tuple:
+    """(status, the three angles) of the matrix of entries ``r`` (row by row): status 0, or
+    1 at gimbal lock, or 2 for a matrix that is no rotation, or not finite (the numpy path
+    then names what is wrong)."""
+    err, det = _matrices._defects(_MATH, *r)
+    if not err <= atol or det < 0:
+        return 2, 0.0, 0.0, 0.0
+    a, b, c, d = _q._canonical(_MATH, *_q._shepperd(_MATH, *r))
+    first, beta, third, lock = _euler_angles(_MATH, _PLANS[code], _EXTRINSIC[code],
+                                             a + 0.0, b + 0.0, c + 0.0, d + 0.0)  # fmt: skip
+    return 1 if lock else 0, first + 0.0, beta + 0.0, third + 0.0
+
+
+@_jit
+def _euler_one(R, code, atol, out) -> int:
+    """One matrix ``R`` (3, 3) into ``out`` (3,)."""
+    r = (R[0, 0], R[0, 1], R[0, 2], R[1, 0], R[1, 1], R[1, 2], R[2, 0], R[2, 1], R[2, 2])
+    status, out[0], out[1], out[2] = _euler_of(r, code, atol)
+    return status
+
+
+@_loop
+def _euler_loop(m, code, atol, out, lo, hi) -> int:
+    """``m``: (n, 9), the matrices row by row; ``out``: (n, 3). The largest status (2 at
+    the first matrix that is no rotation)."""
+    worst = 0
+    for i in range(lo, hi):
+        r = (m[i, 0], m[i, 1], m[i, 2], m[i, 3], m[i, 4], m[i, 5], m[i, 6], m[i, 7], m[i, 8])
+        status, out[i, 0], out[i, 1], out[i, 2] = _euler_of(r, code, atol)
+        if status == 2:
+            return 2
+        worst = max(worst, status)
+    return worst
+
+
 _CHUNK = 4096  # a loop over slices (a loop over start:stop of the whole arrays stays scalar)
 
 
-def _run(loop, ins: list, n: int) -> bool:
+def _run(loop, ins: list, n: int, join=all):
     """``loop(*ins, 0, n)``, shared among the worker threads for a long batch (the loops
-    release the GIL)."""
+    release the GIL); ``join`` makes one result of the parts'."""
     if n < _SHARED:
         return loop(*ins, 0, n)
     workers = min(_backend.THREADS, n // (2 * _backend.BLOCK))
@@ -252,7 +345,7 @@ def _run(loop, ins: list, n: int) -> bool:
     bounds = np.linspace(0, n, workers + 1).astype(int).tolist()
     pool = _backend._pool()
     jobs = [pool.submit(loop, *ins, lo, hi) for lo, hi in zip(bounds, bounds[1:], strict=False)]
-    return all([job.result() for job in jobs])
+    return join([job.result() for job in jobs])
 
 
 def _flat(q) -> list | None:
@@ -406,3 +499,23 @@ def axis_angle_to_matrix(axis, angle) -> np.ndarray | None:
     n = len(w) // 3
     out = np.empty(9 * n)
     return out.reshape((*shape, 3, 3)) if _run(_rodrigues_loop, [w, angle, out], n) else None
+
+
+def matrix_to_euler(R, seq: str, atol: float):
+    """``(angles, locked)``: the angles ``(*shape, 3)`` of the matrices ``R`` (a float64 array
+    of shape ``(*shape, 3, 3)``) in the (valid) sequence ``seq``, and whether one is at
+    gimbal lock; or None: the numpy path computes them (and says what is wrong with R)."""
+    if type(R) is not _ND or R.dtype is not _F64:
+        return None
+    code = _CODES.get(seq)
+    if R.shape == (3, 3) and code is not None:
+        out = _empty(3)
+        status = _euler_one(R, code, atol, out)
+    elif R.shape[-2:] == (3, 3) and code is not None:
+        m = R.reshape(-1, 9)
+        out = _empty((len(m), 3))
+        status = _run(_euler_loop, [m, code, atol, out], len(m), max)
+        out = out.reshape(R.shape[:-1])
+    else:
+        return None
+    return None if status == 2 else (out, status == 1)

@@ -22,6 +22,7 @@ import warnings
 import numpy as np
 from numpy.typing import ArrayLike
 
+from . import quaternion as _quaternion
 from ._backend import (
     ATOL,
     NP,
@@ -232,7 +233,7 @@ def _plan(axes: str, extrinsic: bool) -> tuple[int, int, int, int, int]:
     return i, j, t, m, eps
 
 
-def _half_angle_parts(q, plan):  # q: a Quaternion or a tuple (a, b, c, d)
+def _half_angle_parts(q: tuple, plan):  # q: the components (a, b, c, d)
     """The four numbers whose angles are half sums and differences of the outer angles.
 
     For ``q = q_i(α) q_j(β) q_t(γ)`` with components ``q0`` and ``q_i, q_j, q_m`` along
@@ -246,7 +247,7 @@ def _half_angle_parts(q, plan):  # q: a Quaternion or a tuple (a, b, c, d)
     Works on numbers, arrays and sympy expressions alike (the proofs use it).
     """
     i, j, t, m, eps = plan
-    q0, *vec = q.components() if hasattr(q, "components") else q
+    q0, vec = q[0], (q[1], q[2], q[3])  # (no starred unpacking: the extra compiles it)
     qi, qj, qm = vec[i], vec[j], vec[m]
     if t == i:
         return (q0, qi, qj, eps * qm), 1
@@ -306,28 +307,18 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = ATOL) -> np.ndarray:
     array([ 0.1, -0.2,  0.3])
     """
     axes, extrinsic = _parse(seq)
-    plan = _plan(axes, extrinsic)
-    if is_symbolic(R):
+    if type(R) is not np.ndarray and is_symbolic(R):  # (an array is not: the usual case)
         raise ValueError(
             "matrix_to_euler needs numbers (it goes through Quaternion.from_matrix, whose "
             "branch symbols do not decide)"
         )
     _check_atol(atol)
-    entries, shape = _entries(R, rows=True)
-    if shape == ():
-        q = _from_one_matrix(entries, atol, R)  # validates R
-        *angles, locked = _euler_angles(PY, plan, extrinsic, *q)
-        out = np.array([x + 0.0 for x in angles])
-    else:  # one pass: each block's matrices to quaternions (validated) to angles
-        locks = []  # one flag per block
-
-        def angles_of(*c):
-            *angles, lock = _euler_angles(NP, plan, extrinsic, *c)
-            locks.append(bool(np.any(lock)))
-            return [x + 0.0 for x in angles]
-
-        out = _from_matrices(entries, shape, atol, R, angles_of, 3, False)
-        locked = any(locks)
+    done = None
+    if _quaternion._fast is not None:  # the extra's loop: None where it does not apply
+        done = _quaternion._fast.matrix_to_euler(R, seq, float(atol))
+    if done is None:
+        done = _angles_of_matrices(R, _plan(axes, extrinsic), extrinsic, atol)
+    out, locked = done
     if locked:
         warnings.warn(
             f"gimbal lock in sequence {seq!r}: the middle angle is singular, so the outer "
@@ -336,6 +327,23 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = ATOL) -> np.ndarray:
             stacklevel=2,
         )
     return out
+
+
+def _angles_of_matrices(R, plan, extrinsic: bool, atol: float) -> tuple:
+    """``matrix_to_euler``'s angles of ``R`` and whether one is at gimbal lock."""
+    entries, shape = _entries(R, rows=True)
+    if shape == ():
+        q = _from_one_matrix(entries, atol, R)  # validates R
+        *angles, locked = _euler_angles(PY, plan, extrinsic, *q)
+        return np.array([x + 0.0 for x in angles]), locked
+    locks = []  # one pass: each block's matrices to quaternions (validated) to angles
+
+    def angles_of(*c):
+        *angles, lock = _euler_angles(NP, plan, extrinsic, *c)
+        locks.append(bool(np.any(lock)))  # one flag per block
+        return [x + 0.0 for x in angles]
+
+    return _from_matrices(entries, shape, atol, R, angles_of, 3, False), any(locks)
 
 
 def _euler_angles(xp, plan, extrinsic, a, b, c, d, lock=None) -> tuple:

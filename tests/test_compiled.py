@@ -8,6 +8,7 @@ import os
 import pickle
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -17,7 +18,16 @@ from hypothesis import strategies as st
 
 import rotations._backend as backend
 import rotations.quaternion as qmod
-from rotations import Quaternion, axis_angle_to_matrix, slerp
+from rotations import (
+    ATOL,
+    SEQUENCES,
+    GimbalLockWarning,
+    Quaternion,
+    axis_angle_to_matrix,
+    euler_to_matrix,
+    matrix_to_euler,
+    slerp,
+)
 
 if os.environ.get("CI"):
     import numba  # noqa: F401 - under CI the extra is tested, never skipped
@@ -300,6 +310,161 @@ def test_the_short_product_checks_its_arguments(monkeypatch):
     assert _compiled.product(empty, empty).to_array().shape == (0, 4)
     huge = batch(np.full((3, 4), 1e200))
     assert _compiled.product(huge, huge) is None  # not finite: the numpy path names it
+
+
+# --- matrix_to_euler ------------------------------------------------------------------
+
+SEQS = [*SEQUENCES, *(seq.upper() for seq in SEQUENCES)]
+
+
+def euler_both(R, seq, atol=ATOL):
+    """The angles (or the ValueError's message) of ``matrix_to_euler`` and the gimbal-lock
+    warnings it gave, on the numpy path and compiled."""
+    out = []
+    for fast in (None, _compiled):
+        saved, qmod._fast = qmod._fast, fast
+        try:
+            with warnings.catch_warnings(record=True) as seen:
+                warnings.simplefilter("always")
+                try:
+                    angles = matrix_to_euler(R, seq, atol)
+                except ValueError as exc:
+                    angles = str(exc)
+            out.append((angles, [str(w.message) for w in seen]))
+        finally:
+            qmod._fast = saved
+    return out
+
+
+def assert_same_angles(R, seq, atol=ATOL):
+    (numpy_path, warned), (compiled, warned_compiled) = euler_both(R, seq, atol)
+    assert warned_compiled == warned
+    if isinstance(numpy_path, str):
+        assert compiled == numpy_path
+    elif not LIBM:
+        assert compiled.shape == numpy_path.shape
+        np.testing.assert_array_max_ulp(compiled, numpy_path, maxulp=4)
+    else:
+        assert compiled.shape == numpy_path.shape and compiled.dtype == numpy_path.dtype
+        assert np.array_equal(compiled, numpy_path)
+        assert np.array_equal(np.signbit(compiled), np.signbit(numpy_path))
+
+
+def matrices(shape, seed=SEED):
+    rng = np.random.default_rng(seed)
+    return batch(rng.normal(size=(*shape, 4))).to_matrix()
+
+
+@pytest.mark.parametrize("seq", SEQS)
+@pytest.mark.parametrize("shape", [(), (1,), (10,), (7, 5), (1000,)])
+def test_matrix_to_euler_gives_the_same_bits(seq, shape):
+    R = matrices(shape)
+    assert _compiled.matrix_to_euler(R, seq, ATOL) is not None  # computed by the loop
+    assert_same_angles(R, seq)
+
+
+def locked_matrices(seq: str) -> np.ndarray:
+    """Matrices at gimbal lock in ``seq`` and next to it (the middle angle 1e-11 and 1e-9
+    from the singular value), as euler_to_matrix builds them."""
+    proper = seq[0].lower() == seq[2].lower()
+    out = []
+    for singular in (0.0, math.pi) if proper else (math.pi / 2, -math.pi / 2):
+        for off in (0.0, 1e-11, -1e-11, 1e-9, -1e-9):
+            for outer in ((0.3, -1.2), (0.0, 0.0), (math.pi, -math.pi / 2)):
+                out.append(euler_to_matrix([outer[0], singular + off, outer[1]], seq))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("seq", SEQS)
+def test_matrix_to_euler_at_named_hard_cases(seq):
+    """Half turns, π ± 1e-8, the identity, the {0, ±1} grid and gimbal lock (with its
+    warning): one matrix at a time, and as one batch."""
+    edges = [Quaternion.from_axis_angle(np.array(axis) / np.linalg.norm(axis), angle).to_array()
+             for axis, angle in EDGE_ROTATIONS.values()]  # fmt: skip
+    R = np.concatenate([batch(edges + GRID_QUATERNIONS).to_matrix(), locked_matrices(seq)])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GimbalLockWarning)
+        assert _compiled.matrix_to_euler(R, seq, ATOL) is not None
+    for one in R:
+        assert_same_angles(one, seq)
+    assert_same_angles(R, seq)
+
+
+def put(R, index, value):
+    R = R.copy()
+    R[index] = value
+    return R
+
+
+EULER_HARD = {
+    "a NaN": lambda R: put(R, (0, 0), np.nan),
+    "a NaN last": lambda R: put(R, (2, 2), np.nan),
+    "an inf": lambda R: put(R, (0, 0), np.inf),
+    "an inf in the middle": lambda R: put(R, (1, 1), -np.inf),
+    "a reflection": lambda R: -R,
+    "a drifted matrix": lambda R: R * (1 + 1e-6),
+    "drifted within atol": lambda R: R * (1 + 1e-9),
+    "huge entries": lambda R: R * 1e200,
+    "tiny entries": lambda R: R * 1e-200,
+    "a zero matrix": lambda R: 0 * R,
+    "a shear": lambda R: R + np.triu(np.ones((3, 3)), 1) * 1e-3,
+}
+
+
+@pytest.mark.parametrize("case", EULER_HARD, ids=list(EULER_HARD))
+@pytest.mark.parametrize("seq", ["xyz", "ZYX", "zxz", "YXY"])
+def test_matrix_to_euler_of_hard_input(case, seq):
+    """Hard input, alone and as one row of a batch: the same angles or message."""
+    R = matrices((9,))
+    R[4] = EULER_HARD[case](R[4])
+    assert_same_angles(R[4], seq)
+    assert_same_angles(R, seq)
+    assert_same_angles(R, seq, atol=0.0)
+    assert_same_angles(R, seq, atol=1.0)  # a wide tolerance lets more through
+
+
+@pytest.mark.parametrize("threads", [2, 3, 4])
+@pytest.mark.parametrize("hard", [None, "lock", "reflection", "NaN"])
+def test_matrix_to_euler_shared_among_threads(threads, hard, monkeypatch):
+    monkeypatch.setattr(backend, "THREADS", threads)
+    n = 4 * 2 * backend.BLOCK + 5
+    R = matrices((n,))
+    if hard is not None:
+        row = {"lock": euler_to_matrix([0.2, math.pi / 2, 0.1], "xyz"), "reflection": -R[0],
+               "NaN": np.full((3, 3), np.nan)}[hard]  # fmt: skip
+        for k in [0, n // 4, n // 3, n // 2, n // 2 - 1, 2 * n // 3, 3 * n // 4, n - 1]:
+            R[k] = row
+    assert_same_angles(R, "xyz")
+
+
+def test_matrix_to_euler_of_other_kinds_of_input():
+    """Strided, read-only, unpickled and empty batches are compiled; other dtypes, lists, other
+    shapes and symbols are the numpy path's (with its messages)."""
+    R = matrices((6,))
+    frozen = R.copy()
+    frozen.flags.writeable = False
+    unpickled = pickle.loads(pickle.dumps(R))
+    kinds = [R.transpose(0, 2, 1), R[::2], frozen, frozen[0], R[2].T, np.empty((0, 3, 3)),
+             np.empty((2, 0, 3, 3))]  # fmt: skip
+    for x in kinds:
+        assert _compiled.matrix_to_euler(x, "zyx", ATOL) is not None
+        assert_same_angles(x, "zyx")
+    others = [
+        R.astype(np.float32),
+        R.astype(np.longdouble),
+        R.tolist(),
+        R[0].tolist(),
+        np.eye(3, dtype=int),
+        np.ma.masked_array(R),
+        unpickled,
+        R[:, :2],
+        R[0, 0],
+    ]
+    for x in others:
+        if _compiled.matrix_to_euler(x, "zyx", ATOL) is not None:
+            assert x is unpickled  # (another dtype object: the numpy path, as for products)
+        assert_same_angles(x, "zyx")
+    assert _compiled.matrix_to_euler(R, "xyzz", ATOL) is None  # (never a valid sequence)
 
 
 finite = st.floats(allow_nan=False, allow_infinity=False, width=64)

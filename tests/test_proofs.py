@@ -181,7 +181,7 @@ def test_matrix_to_euler_reads_the_proved_parts(seq, extrinsic):
     alpha, beta, gamma = (ang[:, 2], ang[:, 1], ang[:, 0]) if extrinsic else ang.T
     expected = np.array(claims(alpha / 2, beta / 2, gamma / 2))
     plan = rot.euler._plan(seq, extrinsic)
-    parts, _ = rot.euler._half_angle_parts(rot.Quaternion.from_matrix(R), plan)
+    parts, _ = rot.euler._half_angle_parts(rot.Quaternion.from_matrix(R).components(), plan)
     parts = np.array(parts)
     sign = np.sign(np.sum(parts * expected, axis=0))  # q and -q give the same matrix
     assert np.allclose(parts * sign, expected, atol=1e-12)

@@ -227,7 +227,7 @@ def _euler_round_trip(seq: str, lock: str):
     if lock != "none":
         # the quaternions at the lock: the two half-angle parts of the undefined angle
         # vanish (two linear equations, solved for two components)
-        (p0, p1, p2, p3), _ = _half_angle_parts(q, plan)
+        (p0, p1, p2, p3), _ = _half_angle_parts(q.components(), plan)
         zero = (p2, p3) if lock == "d" else (p0, p1)
         unknowns: list = []
         for z in zero:  # each equation solved for a component of its own

@@ -278,7 +278,7 @@ def half_angle_claims(seq: str, extrinsic: bool, halves):
     """What ``matrix_to_euler`` assumes of its four parts, as functions of the half angles."""
     A, B, G = halves
     plan = _plan(seq, extrinsic)
-    _, sign = _half_angle_parts(euler_quaternion(seq, extrinsic, halves), plan)
+    _, sign = _half_angle_parts(euler_quaternion(seq, extrinsic, halves).components(), plan)
     Sh, Dh = A + sign * G, A - sign * G
     if plan[2] == plan[0]:
         big, small = sp.cos(B), sp.sin(B)
@@ -301,7 +301,7 @@ def _():
     for seq in SEQUENCES:
         for extrinsic in (True, False):
             q = euler_quaternion(seq, extrinsic, HALVES)
-            parts, _ = _half_angle_parts(q, _plan(seq, extrinsic))
+            parts, _ = _half_angle_parts(q.components(), _plan(seq, extrinsic))
             claims = half_angle_claims(seq, extrinsic, HALVES)
             out += [x - y for x, y in zip(parts, claims, strict=True)]
     return out
