@@ -507,7 +507,7 @@ def matrix_to_euler(R, seq: str, atol: float):
     gimbal lock; or None: the numpy path computes them (and says what is wrong with R)."""
     if type(R) is not _ND or R.dtype is not _F64:
         return None
-    code = _CODES.get(seq)
+    code = _CODES.get(seq) if type(seq) is str else None  # (a subclass may compare oddly)
     if R.shape == (3, 3) and code is not None:
         out = _empty(3)
         status = _euler_one(R, code, atol, out)

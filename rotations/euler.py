@@ -314,7 +314,9 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = ATOL) -> np.ndarray:
         )
     _check_atol(atol)
     done = None
-    if _quaternion._fast is not None:  # the extra's loop: None where it does not apply
+    # the extra's loop (None where it does not apply) compares with a float: an atol that
+    # converts exactly
+    if _quaternion._fast is not None and type(atol) in _EXACT and float(atol) == atol:
         done = _quaternion._fast.matrix_to_euler(R, seq, float(atol))
     if done is None:
         done = _angles_of_matrices(R, _plan(axes, extrinsic), extrinsic, atol)
@@ -327,6 +329,9 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = ATOL) -> np.ndarray:
             stacklevel=2,
         )
     return out
+
+
+_EXACT = (float, int, np.float64)  # no subclass: float(atol) is then its value, or unequal
 
 
 def _angles_of_matrices(R, plan, extrinsic: bool, atol: float) -> tuple:

@@ -1005,7 +1005,7 @@ def _from_matrices(entries, shape, atol, R, then=None, count=4, soa=True):
         # (the largest and the smallest of each, without a pass for |·|)
         gram = _gram(NP, *r)
         err = np.max([(g.max(), -g.min()) for g in gram])  # NaN, if any entry is NaN
-        stats.append((err, _det(NP, *r).min()))
+        stats.append((err, np.fmin.reduce(_det(NP, *r))))  # a NaN det (inf − inf) hides none
         q = [x + 0.0 for x in _canonical(NP, *_shepperd(NP, *r))]
         if then is None:
             return q
@@ -1019,7 +1019,7 @@ def _from_matrices(entries, shape, atol, R, then=None, count=4, soa=True):
     out = blocked(kernel, [entries], count, soa, shape, invalid=True)  # NaN: refused below
     if stats:
         err, det = np.array(stats).T
-        _raise_defects(np.max(err), np.min(det), atol, R)
+        _raise_defects(np.max(err), np.fmin.reduce(det), atol, R)
     if failed:
         raise failed[0]
     return out

@@ -423,6 +423,26 @@ def test_matrix_to_euler_of_hard_input(case, seq):
     assert_same_angles(R, seq, atol=1.0)  # a wide tolerance lets more through
 
 
+class _Lying(float):
+    def __float__(self):
+        return 1e300
+
+
+def test_matrix_to_euler_with_an_atol_that_is_not_a_float():
+    """An atol that a float cannot hold exactly (a long double just below the defect, an
+    int past 2⁵³, a float subclass) is the numpy path's, which compares with it as it is;
+    ints and numpy floats that convert exactly run compiled."""
+    R = euler_to_matrix([0.1, 0.2, 0.3], "xyz") * (1 + 1e-7)
+    err = float(np.max(np.abs(R.T @ R - np.eye(3))))
+    below = np.longdouble(err) * (1 - np.longdouble(2) ** -60)  # float(below) may be err
+    big = np.diag([2.0**30, 1.0, 1.0])  # its defect is 2⁶⁰ exactly
+    cases = [(R, below), (big, 2**60 - 1), (big, 2**60), (np.diag([2.0, 1, 1]), _Lying(1e-6)),
+             (R, np.float64(err)), (R, np.float32(1e-6)), (R, 1), (R, 0)]  # fmt: skip
+    for M, atol in cases:
+        for x in (M, M[None], np.repeat(M[None], 3, axis=0)):
+            assert_same_angles(x, "xyz", atol)
+
+
 @pytest.mark.parametrize("threads", [2, 3, 4])
 @pytest.mark.parametrize("hard", [None, "lock", "reflection", "NaN"])
 def test_matrix_to_euler_shared_among_threads(threads, hard, monkeypatch):
@@ -465,6 +485,8 @@ def test_matrix_to_euler_of_other_kinds_of_input():
             assert x is unpickled  # (another dtype object: the numpy path, as for products)
         assert_same_angles(x, "zyx")
     assert _compiled.matrix_to_euler(R, "xyzz", ATOL) is None  # (never a valid sequence)
+    assert _compiled.matrix_to_euler(R, np.str_("xyz"), ATOL) is None  # a str subclass
+    assert_same_angles(R, np.str_("xyz"))
 
 
 finite = st.floats(allow_nan=False, allow_infinity=False, width=64)

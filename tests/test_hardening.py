@@ -610,6 +610,21 @@ def test_huge_matrices_are_named_not_orthogonal_alone_and_in_batches(call):
             call(x)
 
 
+def test_a_determinant_that_overflows_hides_no_reflection():
+    """With a tolerance wide enough to let a huge matrix through, its determinant is
+    inf − inf = NaN: the reflection next to it in the batch is still named."""
+    huge = 1e120 * np.array([[1.0, 1, 0], [1, 1, 0], [0, 0, 1]])
+    batch = np.array([huge, -np.eye(3)])
+    calls = (Quaternion.from_matrix, lambda R, atol: rot.matrix_to_euler(R, "xyz", atol),
+             rot.matrix_to_axis_angle, rot.matrix_to_rotvec)  # fmt: skip
+    for call in calls:
+        call(huge, atol=1e300)  # alone: let through, as asked
+        with pytest.raises(ValueError, match="reflection"):
+            call(batch, atol=1e300)
+        with pytest.raises(ValueError, match="reflection"):
+            call(np.repeat(batch, 2 * _backend.BLOCK + 3, axis=0), atol=1e300)  # many blocks
+
+
 # Results computed inside the library at the edges of the float range: the right answer, or a
 # ValueError that says what overflows; never NaN, inf or a bare arithmetic error.
 QUARTER_Z = Quaternion.from_axis_angle([0, 0, 1], np.array([0.1, 0.2, 0.3]))
