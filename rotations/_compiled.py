@@ -76,7 +76,15 @@ from . import euler as _euler
 from . import matrices as _matrices
 from . import quaternion as _q
 
-__all__ = ["axis_angle_to_matrix", "matrix_to_euler", "product", "rotate", "slerp", "to_matrix"]
+__all__ = [
+    "axis_angle_to_matrix",
+    "matrix_to_euler",
+    "one_matrix",
+    "product",
+    "rotate",
+    "slerp",
+    "to_matrix",
+]
 
 _TINY = _backend._TINY
 _LO, _HI = 2.0**-120, 2.0**120  # rotate: |entries| in which no product under- or overflows
@@ -434,6 +442,23 @@ def product(q, p):
 
 _ND, _empty, _new, _Quaternion = np.ndarray, np.empty, object.__new__, _q.Quaternion
 _SHORT = 4096  # the items of a short product: at most about 10 µs with the GIL held
+
+
+@_jit
+def _one_matrix(a, b, c, d, out) -> bool:
+    """The matrix of one quaternion into ``out`` (3, 3); False where |q|² is out of range."""
+    r = _matrix_entries(None, a, b, c, d)
+    out[0, 0], out[0, 1], out[0, 2] = r[0], r[1], r[2]
+    out[1, 0], out[1, 1], out[1, 2] = r[3], r[4], r[5]
+    out[2, 0], out[2, 1], out[2, 2] = r[6], r[7], r[8]
+    return r[0] == r[0]
+
+
+def one_matrix(a: float, b: float, c: float, d: float) -> np.ndarray | None:
+    """The matrix (3, 3) of the quaternion of Python floats ``(a, b, c, d)``, or None: the
+    numpy path computes it (|q|² out of range)."""
+    out = _empty((3, 3))
+    return out if _one_matrix(a, b, c, d, out) else None
 
 
 def to_matrix(q) -> np.ndarray | None:

@@ -552,6 +552,10 @@ class Quaternion:
         """
         if type(self.a) is float:  # a single one: Python floats
             a, b, c, d = self.a, self.b, self.c, self.d
+            if _fast is not None:  # the extra's kernel: None where it does not apply
+                out = _fast.one_matrix(a, b, c, d)
+                if out is not None:
+                    return out
             n2 = _squares(a, b, c, d)
             # in range, what _scaled would give (f = 1), without its steps; else _scaled's
             entries = (_matrix_of(PY, a, b, c, d, n2) if _TINY <= n2 < math.inf

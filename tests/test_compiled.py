@@ -230,6 +230,20 @@ def test_single_quaternions_and_unpickled_arrays():
         assert_same(op, q, q, x[:, 1:])
 
 
+def test_the_matrix_of_one_quaternion():
+    """One quaternion of Python floats: compiled where |q|² is in range, the numpy path's
+    (which rescales, or names the zero quaternion) elsewhere; the same bits either way."""
+    singles = [Quaternion(*x) for x, _ in HARD.values()]
+    singles += [Quaternion(*q) for q in GRID_QUATERNIONS]
+    singles += list(batch(np.random.default_rng(SEED).normal(size=(50, 4))))
+    for q in singles:
+        assert type(q.a) is float
+        n2 = q.a * q.a + q.b * q.b + q.c * q.c + q.d * q.d
+        taken = _compiled.one_matrix(q.a, q.b, q.c, q.d) is not None
+        assert taken == (backend._TINY <= n2 < math.inf)
+        assert_same("to_matrix", q, None, None)
+
+
 def test_broadcasts_strided_and_read_only_components():
     rng = np.random.default_rng(SEED)
     q, p = batch(rng.normal(size=(5, 1, 4))), batch(rng.normal(size=(1, 4, 4)))
