@@ -18,13 +18,14 @@ a single one, Python floats, or a batch of that shape, the short way only, and n
 single keys with a t of a block (32768) or more, where the numpy path, which finds their
 angle once instead of per item, is quicker; for an axis and angle, one Python float angle
 may go with a batch of axes; for Euler angles, one float64 matrix or a batch of any strides,
-in any of the 24 sequences). Then, for the product, finite results; for the others, |q|² (or
-|axis|²) within the range that needs no rescaling; for a rotation, also components and
-vector entries that are 0 or within [2⁻¹²⁰, 2¹²⁰] in size, where no product in the kernel
-under- or overflows (the numpy path would otherwise rescale); for slerp, a finite t of at
-most 2⁵² in size. In compiled code ``_scaled`` is the in-range case alone: f = 1, and NaN
-for |x|² out of range, which the loop reports. Anything else goes to the numpy path, with
-the same results and errors as without the extra: other broadcasts, lists, other dtypes
+in any of the 24 sequences; for a matrix, one quaternion of Python floats too). Then, for
+the product, finite results; for the others, |q|² (or |axis|²) within the range that needs
+no rescaling; for a rotation, also components and vector entries that are 0 or within
+[2⁻¹²⁰, 2¹²⁰] in size, where no product in the kernel under- or overflows (the numpy path
+would otherwise rescale); for slerp, a finite t of at most 2⁵² in size. In compiled code
+``_scaled`` is the in-range case alone: f = 1, and NaN for |x|² out of range, which the loop
+reports. Anything else goes to the numpy path, with the same results and errors as without
+the extra: other broadcasts, lists, other dtypes, an atol that a float does not hold exactly
 (turned away before any loop runs), or, found by the loop, which has then computed the whole
 batch once for nothing, a non-finite product, a zero, huge or tiny quaternion or axis, a
 vector entry outside the range, a t out of range, a matrix that is not a rotation within
