@@ -112,7 +112,8 @@ for name, call in [("product", lambda: q * q), ("to_matrix", q.to_matrix),
                    ("axis_angle", lambda: rotations.axis_angle_to_matrix(v, v[:, 0])),
                    ("matrix_to_euler", lambda: rotations.matrix_to_euler(q.to_matrix(), "xyz")),
                    ("matrix_to_euler_one",
-                    lambda: rotations.matrix_to_euler(q[0].to_matrix(), "xyz"))]:
+                    lambda: rotations.matrix_to_euler(q[0].to_matrix(), "xyz")),
+                   ("euler_to_matrix_one", lambda: rotations.euler_to_matrix(v[0], "xyz"))]:
     t = time.perf_counter()
     call()
     out[name + "_first_call_s"] = time.perf_counter() - t
@@ -344,7 +345,7 @@ def operations() -> list[Operation]:
     # numpy-quaternion and quaternionic know the z-y-z angles only
     op(
         "euler xyz → matrix", "array", 12,
-        _ours(lambda d: d["euler"], lambda e: rot.euler_to_matrix(e, "xyz")),
+        _ours(lambda d: d["euler"], lambda e: rot.euler_to_matrix(e, "xyz"), compiled=True),
         *peers(
             scipy=Case("scipy", lambda d: d["euler"],
                        lambda e: Rotation.from_euler("xyz", e).as_matrix()),
@@ -831,13 +832,14 @@ def summary(ops, rows, meta) -> str:
             "## What the compiled extra costs",
             "",
             "In a fresh process, the best of three: importing numpy and rotations, and the "
-            "first call of each operation on a batch of 5, or on one matrix in the last "
-            "column (with the extra, the call that compiles its loop; matrix → Euler after "
-            "the first quaternion → matrix).",
+            "first call of each operation on a batch of 5, or on one matrix or one set of "
+            "angles in the last two columns (with the extra, the call that compiles its "
+            "loop; matrix → Euler after the first quaternion → matrix).",
             "",
             "| | import | first product | first quaternion → matrix | first rotate | first slerp "
-            "| first axis–angle → matrix | first matrix → Euler | first single matrix → Euler |",
-            "|---|---|---|---|---|---|---|---|---|",
+            "| first axis–angle → matrix | first matrix → Euler | first single matrix → Euler "
+            "| first single Euler → matrix |",
+            "|---|---|---|---|---|---|---|---|---|---|",
         ]
 
         def secs(x):
@@ -847,7 +849,8 @@ def summary(ops, rows, meta) -> str:
             keys = ("import_s", "product_first_call_s", "to_matrix_first_call_s",
                     "rotate_first_call_s", "slerp_first_call_s",
                     "axis_angle_first_call_s", "matrix_to_euler_first_call_s",
-                    "matrix_to_euler_one_first_call_s")  # fmt: skip
+                    "matrix_to_euler_one_first_call_s",
+                    "euler_to_matrix_one_first_call_s")  # fmt: skip
             cells = (secs(c[k]) if k in c else "–" for k in keys)  # "–": not measured then
             lines.append(f"| {name} | " + " | ".join(cells) + " |")
     lines += [

@@ -5,32 +5,35 @@ turns it on (it then needs numba: ``pip install -e ".[compiled]"`` in the reposi
 numpy kernels stay the default and the reference; the tests run both and compare them.
 
 What is compiled is the kernels themselves, ``_hamilton``, ``_matrix_entries``,
-``_rotated``, ``_slerp`` and ``_rodrigues``, and for ``matrix_to_euler`` ``_defects``,
-``_shepperd``, ``_canonical`` and ``_euler_angles`` (the ones the catalogue proves), called
-element by element in a loop instead of once per block on arrays; so a product, a matrix, a
-rotated vector, a slerp, the matrix of an axis and angle or the Euler angles of a matrix
-cost no numpy arithmetic, only the allocation of the result. In compiled code their ``xp``
-is one number at a time, computed as the numpy namespace computes it: the C library's sqrt,
-sin, atan2 and tan, and the cosine and sine from the tangent of the half angle.
+``_rotated``, ``_slerp`` and ``_rodrigues``, for ``matrix_to_euler`` ``_defects``,
+``_shepperd``, ``_canonical`` and ``_euler_angles``, and for one set of Euler angles
+``_euler_matrix`` (the ones the catalogue proves), called element by element in a loop
+instead of once per block on arrays; so a product, a matrix, a rotated vector, a slerp, the
+matrix of an axis and angle or the Euler angles of a matrix cost no numpy arithmetic, only
+the allocation of the result. In compiled code their ``xp`` is one number at a time,
+computed as the numpy namespace computes it: the C library's sqrt, sin, atan2 and tan, and
+the cosine and sine from the tangent of the half angle; for one set of Euler angles, as the
+namespace PY does, the C library's cosine and sine.
 
 Only the common case is compiled: float64 arrays of one shape (for slerp, q0, q1 and t each
 a single one, Python floats, or a batch of that shape, the short way only, and not two
 single keys with a t of a block (32768) or more, where the numpy path, which finds their
 angle once instead of per item, is quicker; for an axis and angle, one Python float angle
 may go with a batch of axes; for Euler angles, one float64 matrix or a batch of any strides,
-in any of the 24 sequences; for a matrix, one quaternion of Python floats too). Then, for
-the product, finite results; for the others, |q|² (or |axis|²) within the range that needs
-no rescaling; for a rotation, also components and vector entries that are 0 or within
-[2⁻¹²⁰, 2¹²⁰] in size, where no product in the kernel under- or overflows (the numpy path
-would otherwise rescale); for slerp, a finite t of at most 2⁵² in size. In compiled code
-``_scaled`` is the in-range case alone: f = 1, and NaN for |x|² out of range, which the loop
-reports. Anything else goes to the numpy path, with the same results and errors as without
-the extra: other broadcasts, lists, other dtypes, an atol that a float does not hold exactly
-(turned away before any loop runs), or, found by the loop, which has then computed the whole
-batch once for nothing, a non-finite product, a zero, huge or tiny quaternion or axis, a
-vector entry outside the range, a t out of range, a matrix that is not a rotation within
-``atol`` (the loop stops at the first; the numpy path names what is wrong). (Where the numpy
-path rescales a rotation and computes it again, the second computation may run in the loop.)
+in any of the 24 sequences; for a matrix, one quaternion of Python floats too; for Euler
+angles to a matrix, one set of angles alone). Then, for the product, finite results; for the
+others, |q|² (or |axis|²) within the range that needs no rescaling; for a rotation, also
+components and vector entries that are 0 or within [2⁻¹²⁰, 2¹²⁰] in size, where no product
+in the kernel under- or overflows (the numpy path would otherwise rescale); for slerp, a
+finite t of at most 2⁵² in size. In compiled code ``_scaled`` is the in-range case alone: f
+= 1, and NaN for |x|² out of range, which the loop reports. Anything else goes to the numpy
+path, with the same results and errors as without the extra: other broadcasts, lists, other
+dtypes, an atol that a float does not hold exactly (turned away before any loop runs), or,
+found by the loop, which has then computed the whole batch once for nothing, a non-finite
+product, a zero, huge or tiny quaternion or axis, a vector entry outside the range, a t out
+of range, a matrix that is not a rotation within ``atol`` (the loop stops at the first; the
+numpy path names what is wrong). (Where the numpy path rescales a rotation and computes it
+again, the second computation may run in the loop.)
 
 The product of two 1-d batches of fewer than 4096 items is a single call, with no
 check in Python but that the components are float64 ndarrays (not a subclass, the dtype
@@ -54,6 +57,7 @@ and ``_backend.py`` that it compiled into them.
 
 from __future__ import annotations
 
+import functools
 import math
 from functools import partial
 
@@ -79,6 +83,7 @@ from . import quaternion as _q
 
 __all__ = [
     "axis_angle_to_matrix",
+    "euler_matrix_one",
     "matrix_to_euler",
     "one_matrix",
     "product",
@@ -171,9 +176,29 @@ def _wrap(xp, x):
 
 _MATH = _Math()
 
+
+# xp of the kernels of one rotation: Python's math, as the namespace PY computes (numpy's
+# path for one set of Euler angles takes math's cosine and sine, not the half tangent)
+class _PyMath:
+    pass
+
+
+class _PyMathType(types.Dummy):
+    def __init__(self):
+        super().__init__("rotations.py")
+
+
+_PY_MATH_TYPE = _PyMathType()
+register_model(_PyMathType)(models.OpaqueModel)
+typeof_impl.register(_PyMath)(lambda value, context: _PY_MATH_TYPE)
+lower_constant(_PyMathType)(lambda context, builder, ty, value: context.get_dummy_value())
+overload_method(_PyMathType, "cos_sin")(lambda xp, x: lambda xp, x: (math.cos(x), math.sin(x)))
+_PY_MATH = _PyMath()
+
 for _kernel in (_q._normalized, _q._canonical, _q._slerp_angle, _q._slerp_weights,
                 _q._matrix_of, _q._shepperd, _backend._cos_sin_of_tan, _matrices._gram,
-                _matrices._det, _matrices._defects, _euler._half_angle_parts):  # fmt: skip
+                _matrices._det, _matrices._defects, _matrices._principal,
+                _euler._half_angle_parts):  # fmt: skip
     register_jitable(_kernel)
 # numpy's rules for floats: x / 0 is ±inf or NaN, as in the numpy kernels (not an error)
 _jit = partial(numba.njit, error_model="numpy")
@@ -184,6 +209,7 @@ _rotated = _jit(_q._rotated)
 _slerp = _jit(_q._slerp)
 _rodrigues = _jit(_axis_angle._rodrigues)
 _euler_angles = _jit(_euler._euler_angles)
+_euler_matrix = _jit(_euler._euler_matrix)
 
 
 def _at(x, i):
@@ -460,6 +486,30 @@ def one_matrix(a: float, b: float, c: float, d: float) -> np.ndarray | None:
     numpy path computes it (|q|² out of range)."""
     out = _empty((3, 3))
     return out if _one_matrix(a, b, c, d, out) else None
+
+
+@functools.cache
+def _angles_matrix(order: tuple):
+    """``f(t0, t1, t2, out)``: the matrix of one set of Euler angles (Python floats, in the
+    order of the product) into ``out`` (3, 3), for the axes ``order`` (a constant of f)."""
+    product = _jit(_euler._turns_product(order))
+
+    @_jit
+    def one(t0, t1, t2, out):
+        r = _euler_matrix(_PY_MATH, order, product, t0, t1, t2)
+        out[0, 0], out[0, 1], out[0, 2] = r[0], r[1], r[2]
+        out[1, 0], out[1, 1], out[1, 2] = r[3], r[4], r[5]
+        out[2, 0], out[2, 1], out[2, 2] = r[6], r[7], r[8]
+
+    return one
+
+
+def euler_matrix_one(order: tuple, t0: float, t1: float, t2: float) -> np.ndarray:
+    """The matrix (3, 3) of one set of finite Euler angles (Python floats, in the order of
+    the product ``order``), computed as the numpy path computes it."""
+    out = _empty((3, 3))
+    _angles_matrix(order)(t0, t1, t2, out)
+    return out
 
 
 def to_matrix(q) -> np.ndarray | None:

@@ -130,24 +130,29 @@ def euler_to_matrix(angles: ArrayLike, seq: str):
     if t is not None:  # one set of angles: Python floats
         if extrinsic:
             t.reverse()
-        return np.array(_euler_matrix(PY, order, *t)).reshape(3, 3)
+        if _quaternion._fast is not None:  # the extra's kernel
+            return _quaternion._fast.euler_matrix_one(order, *t)
+        return np.array(_euler_matrix(PY, order, _turns_product(order), *t)).reshape(3, 3)
     if is_symbolic(angles):
         t = [sympy().sympify(v) for v in angles]
         if len(t) != 3:
             raise ValueError(f"angles must have 3 entries, got {len(t)}")
         if extrinsic:
             t = t[::-1]
-        e = _euler_matrix(SP, order, *t)
+        e = _euler_matrix(SP, order, _turns_product(order), *t)
         return sympy().Matrix(3, 3, list(e))
     arr = as_finite(angles, "angles")
     trailing_shape(arr, (3,), "angles")
     if extrinsic:
         arr = arr[..., ::-1]
     if arr.ndim == 1:
-        return np.array(_euler_matrix(PY, order, *arr.tolist())).reshape(3, 3)
+        return np.array(_euler_matrix(PY, order, _turns_product(order), *arr.tolist())).reshape(
+            3, 3
+        )
     shape = arr.shape[:-1]
     ins = [flat(arr[..., k], shape) for k in range(3)]
-    return blocked(lambda *t: _euler_matrix(NP, order, *t), ins, 9, False, shape, (3, 3))
+    product = _turns_product(order)
+    return blocked(lambda *t: _euler_matrix(NP, order, product, *t), ins, 9, False, shape, (3, 3))
 
 
 @functools.cache
@@ -209,13 +214,14 @@ def _turns_product(order: tuple[int, int, int]):
     return namespace["product"]
 
 
-def _euler_matrix(xp, order, t0, t1, t2) -> tuple:
-    """Entries of R_i(t0) R_j(t1) R_k(t2) for the axes ``order = (i, j, k)``."""
+def _euler_matrix(xp, order, product, t0, t1, t2) -> tuple:
+    """Entries of R_i(t0) R_j(t1) R_k(t2) for the axes ``order = (i, j, k)``, with
+    ``product = _turns_product(order)`` (an argument, so that the extra can compile it)."""
     i, j, k = order
     first = _principal(xp, i, *xp.cos_sin(t0))
     second = _principal(xp, j, *xp.cos_sin(t1))
     third = _principal(xp, k, *xp.cos_sin(t2))
-    return _turns_product(order)(first, second, third)
+    return product(first, second, third)
 
 
 @functools.cache

@@ -377,6 +377,27 @@ def test_matrix_to_euler_gives_the_same_bits(seq, shape):
     assert_same_angles(R, seq)
 
 
+@pytest.mark.parametrize("seq", SEQS)
+def test_the_matrix_of_one_set_of_euler_angles(seq):
+    """One set of angles (Python floats in the end: an array, a list, ints) is compiled, with
+    the numpy path's bits; batches stay on the numpy path."""
+    rng = np.random.default_rng(SEED)
+    sets = [*rng.uniform(-7, 7, size=(20, 3)), [1e300, -1e-300, 5e-324], [math.pi, -math.pi / 2, 0],
+            [-0.0, 0.0, 1e22], [2.0**60, -(2.0**-60), 7], [0, 1, 2]]  # fmt: skip
+    for angles in sets:
+        for x in (np.array(angles, dtype=float), list(angles)):
+            out = []
+            for fast in (None, _compiled):
+                saved, qmod._fast = qmod._fast, fast
+                try:
+                    out.append(euler_to_matrix(x, seq))
+                finally:
+                    qmod._fast = saved
+            assert out[0].shape == out[1].shape == (3, 3)
+            assert np.array_equal(out[0], out[1])
+            assert np.array_equal(np.signbit(out[0]), np.signbit(out[1]))
+
+
 def locked_matrices(seq: str) -> np.ndarray:
     """Matrices at gimbal lock in ``seq`` and next to it (the middle angle 1e-11 and 1e-9
     from the singular value), as euler_to_matrix builds them."""

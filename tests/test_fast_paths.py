@@ -312,7 +312,7 @@ def _reference_product(A, B):
 @pytest.mark.parametrize("seq", rot.SEQUENCES)
 def test_written_out_product_of_turns_is_the_loop(seq):
     rng = np.random.default_rng(SEED)
-    from rotations.euler import _euler_matrix, _order
+    from rotations.euler import _euler_matrix, _order, _turns_product
     from rotations.matrices import _principal
 
     angles = rng.uniform(-3, 3, size=3)
@@ -323,7 +323,7 @@ def test_written_out_product_of_turns_is_the_loop(seq):
             for axis, t in zip(order, angles, strict=True)
         ]
         want = _reference_product(_reference_product(turns[0], turns[1]), turns[2])
-        got = _euler_matrix(PY, order, *angles)
+        got = _euler_matrix(PY, order, _turns_product(order), *angles)
         assert got == want  # the same operations in the same order: the same bits
 
 
