@@ -73,6 +73,8 @@ def _sequence_known(seq: str) -> tuple[str, bool, tuple[int, int, int]]:
 
 def _parse_checked(seq: str) -> tuple[str, bool]:
     """Lowercase axes and whether the sequence is extrinsic; ValueError if malformed."""
+    if isinstance(seq, str):
+        seq = str.__str__(seq)  # the letters of a subclass, not its own == or lower()
     if not isinstance(seq, str) or len(seq) != 3:
         raise ValueError(f"Euler sequence must be 3 letters such as 'xyz' or 'XYZ', got {seq!r}")
     if not (seq.islower() or seq.isupper()):

@@ -552,7 +552,9 @@ class Quaternion:
         """
         if type(self.a) is float:  # a single one: Python floats
             a, b, c, d = self.a, self.b, self.c, self.d
-            if _fast is not None:  # the extra's kernel: None where it does not apply
+            # the extra's kernel (None where it does not apply), for floats alone (a slot may
+            # have been written after construction)
+            if _fast is not None and type(b) is float and type(c) is float and type(d) is float:
                 out = _fast.one_matrix(a, b, c, d)
                 if out is not None:
                     return out

@@ -244,6 +244,16 @@ def test_the_matrix_of_one_quaternion():
         assert_same("to_matrix", q, None, None)
 
 
+def test_the_matrix_of_one_quaternion_with_a_slot_written_later():
+    """Components written after construction (an int past 2³¹, a float32) are the numpy
+    path's: the compiled kernel takes four Python floats alone."""
+    for value in (2**32, 2**70, np.float32(0.7), np.int8(100)):
+        q = Quaternion(1.0, 0.0, 0.5, 0.0)
+        q.b = value
+        with np.errstate(over="ignore"):
+            assert_same("to_matrix", q, None, None)
+
+
 def test_broadcasts_strided_and_read_only_components():
     rng = np.random.default_rng(SEED)
     q, p = batch(rng.normal(size=(5, 1, 4))), batch(rng.normal(size=(1, 4, 4)))

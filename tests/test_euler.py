@@ -174,3 +174,23 @@ def test_near_the_lock_stays_accurate(seq, offset, rng):
     back = rot.matrix_to_euler(R, seq)  # no warning: not at the lock itself
     assert np.allclose(rot.euler_to_matrix(back, seq), R, atol=1e-13)
     assert np.allclose(back[:, 1], ang[:, 1], atol=1e-13)
+
+
+class _Agreeable(str):
+    """A str whose == is always True and whose lower() keeps it so."""
+
+    def __eq__(self, other):
+        return True
+
+    __hash__ = str.__hash__
+
+    def lower(self):
+        return _Agreeable(str.lower(self))
+
+
+def test_a_sequence_is_read_by_its_letters():
+    """A str subclass is read by its letters, not by its own == or lower()."""
+    with pytest.raises(ValueError, match="is not valid"):
+        rot.euler_to_matrix([0.1, 0.2, 0.3], _Agreeable("xxx"))
+    R = rot.euler_to_matrix([0.1, 0.2, 0.3], _Agreeable("zyx"))
+    assert np.array_equal(R, rot.euler_to_matrix([0.1, 0.2, 0.3], "zyx"))
