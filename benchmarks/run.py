@@ -106,13 +106,16 @@ import rotations
 from rotations import Quaternion
 out = {"import_s": time.perf_counter() - t}
 q, v = Quaternion.from_array(np.random.default_rng(0).normal(size=(5, 4))), np.ones((5, 3))
+q1 = q[0]  # Python floats
+M1 = rotations.rot_x(0.3)  # (no loop of the extra builds these)
+M = np.array([rotations.rot_x(0.1 * k) for k in range(5)])
 for name, call in [("product", lambda: q * q), ("to_matrix", q.to_matrix),
                    ("rotate", lambda: q.rotate(v)),
                    ("slerp", lambda: rotations.slerp(q, q, v[:, 0])),
                    ("axis_angle", lambda: rotations.axis_angle_to_matrix(v, v[:, 0])),
-                   ("matrix_to_euler", lambda: rotations.matrix_to_euler(q.to_matrix(), "xyz")),
-                   ("matrix_to_euler_one",
-                    lambda: rotations.matrix_to_euler(q[0].to_matrix(), "xyz")),
+                   ("matrix_to_euler", lambda: rotations.matrix_to_euler(M, "xyz")),
+                   ("to_matrix_one", q1.to_matrix),
+                   ("matrix_to_euler_one", lambda: rotations.matrix_to_euler(M1, "xyz")),
                    ("euler_to_matrix_one", lambda: rotations.euler_to_matrix(v[0], "xyz"))]:
     t = time.perf_counter()
     call()
@@ -215,10 +218,14 @@ def _quat_of(q: Quaternion) -> np.ndarray:
     return q.to_array()
 
 
-def _ours(prepare, call, common=np.asarray, compiled=False) -> list[Case]:
+def _ours(prepare, call, common=np.asarray, compiled: bool | str = False) -> list[Case]:
+    """rotations on the numpy path, and with the extra if it has a loop for the operation
+    (``compiled="single"``: for N = 1 alone; batches are then the numpy path's)."""
     cases = [Case(OURS, prepare, call, common), Case(OURS_1, prepare, call, common)]
     if compiled and _compiled is not None:
-        cases += [Case(OURS_C, prepare, call, common), Case(OURS_C1, prepare, call, common)]
+        batch = compiled != "single"
+        cases += [Case(OURS_C, prepare, call, common, batch=batch),
+                  Case(OURS_C1, prepare, call, common, batch=batch)]  # fmt: skip
     return cases
 
 
@@ -345,7 +352,7 @@ def operations() -> list[Operation]:
     # numpy-quaternion and quaternionic know the z-y-z angles only
     op(
         "euler xyz → matrix", "array", 12,
-        _ours(lambda d: d["euler"], lambda e: rot.euler_to_matrix(e, "xyz"), compiled=True),
+        _ours(lambda d: d["euler"], lambda e: rot.euler_to_matrix(e, "xyz"), compiled="single"),
         *peers(
             scipy=Case("scipy", lambda d: d["euler"],
                        lambda e: Rotation.from_euler("xyz", e).as_matrix()),
@@ -832,14 +839,15 @@ def summary(ops, rows, meta) -> str:
             "## What the compiled extra costs",
             "",
             "In a fresh process, the best of three: importing numpy and rotations, and the "
-            "first call of each operation on a batch of 5, or on one matrix or one set of "
-            "angles in the last two columns (with the extra, the call that compiles its "
-            "loop; matrix → Euler after the first quaternion → matrix).",
+            "first call of each operation on a batch of 5, or on one quaternion, matrix or "
+            "set of angles in the last three columns (with the extra, the call that compiles "
+            "its loop; one set of Euler angles compiles once for each order of the product, "
+            "xyz's here).",
             "",
             "| | import | first product | first quaternion → matrix | first rotate | first slerp "
-            "| first axis–angle → matrix | first matrix → Euler | first single matrix → Euler "
-            "| first single Euler → matrix |",
-            "|---|---|---|---|---|---|---|---|---|---|",
+            "| first axis–angle → matrix | first matrix → Euler | one quaternion → matrix "
+            "| one matrix → Euler | one set of Euler angles → matrix |",
+            "|---|---|---|---|---|---|---|---|---|---|---|",
         ]
 
         def secs(x):
@@ -849,7 +857,7 @@ def summary(ops, rows, meta) -> str:
             keys = ("import_s", "product_first_call_s", "to_matrix_first_call_s",
                     "rotate_first_call_s", "slerp_first_call_s",
                     "axis_angle_first_call_s", "matrix_to_euler_first_call_s",
-                    "matrix_to_euler_one_first_call_s",
+                    "to_matrix_one_first_call_s", "matrix_to_euler_one_first_call_s",
                     "euler_to_matrix_one_first_call_s")  # fmt: skip
             cells = (secs(c[k]) if k in c else "–" for k in keys)  # "–": not measured then
             lines.append(f"| {name} | " + " | ".join(cells) + " |")

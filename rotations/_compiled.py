@@ -48,18 +48,20 @@ bit, and the tests then allow 4 ulps); the memory layout of a result is not prom
 components of a product are the rows of one C array here, while the numpy path's layout
 varies with the batch size).
 
-The loops are compiled in each process at their first call (0.5 to 1.3 s each in the last
-run of ``benchmarks/run.py``), and again at the first call with another kind of array
-(strided or read-only) or another mix of single and batch inputs; not cached on disk:
-numba's cache would not see a change in the kernels of ``quaternion.py``, ``axis_angle.py``
-and ``_backend.py`` that it compiled into them.
+The loops are compiled in each process at their first call (the last run of
+``benchmarks/run.py`` quotes the time of each, in its results), and again at the first call
+with another kind of array (strided, Fortran-ordered or read-only) or another mix of single
+and batch inputs, and, for one set of Euler angles, once for each of the 12 orders of the
+product; not cached on disk: numba's cache would not see a change in the kernels of the
+other modules (``quaternion.py``, ``axis_angle.py``, ``euler.py``, ``matrices.py``,
+``_backend.py``, and the product of turns that ``euler.py`` writes out) compiled into them.
+Module constants such as ``_TINY`` or ``_LOCK_TOL`` are read when a loop compiles.
 """
 
 from __future__ import annotations
 
-import functools
 import math
-from functools import partial
+from functools import cache, partial
 
 import numba
 import numpy as np
@@ -83,13 +85,13 @@ from . import quaternion as _q
 
 __all__ = [
     "axis_angle_to_matrix",
-    "euler_matrix_one",
+    "euler_to_matrix_one",
     "matrix_to_euler",
-    "one_matrix",
     "product",
     "rotate",
     "slerp",
     "to_matrix",
+    "to_matrix_one",
 ]
 
 _TINY = _backend._TINY
@@ -162,16 +164,8 @@ def _maxabs(xp, v0, v1, v2, v3, v4, v5):  # NaN if any is NaN, as np.maximum
     return impl
 
 
-@overload_method(_MathType, "wrap")
-def _wrap(xp, x):
-    def impl(xp, x):  # NP.wrap's arithmetic
-        turn = 2.0 * math.pi
-        y = x - turn * np.rint(x * (1.0 / turn))
-        if y <= -math.pi:
-            y = y + turn
-        return y - turn if y > math.pi else y
-
-    return impl
+overload_method(_MathType, "rint")(lambda xp, x: lambda xp, x: np.rint(x))
+overload_method(_MathType, "wrap")(lambda xp, x: lambda xp, x: _backend._wrap(xp, x))
 
 
 _MATH = _Math()
@@ -197,8 +191,8 @@ _PY_MATH = _PyMath()
 
 for _kernel in (_q._normalized, _q._canonical, _q._slerp_angle, _q._slerp_weights,
                 _q._matrix_of, _q._shepperd, _backend._cos_sin_of_tan, _matrices._gram,
-                _matrices._det, _matrices._defects, _matrices._principal,
-                _euler._half_angle_parts):  # fmt: skip
+                _matrices._det, _matrices._defects, _matrices._rejected, _matrices._principal,
+                _euler._half_angle_parts, _backend._wrap):  # fmt: skip
     register_jitable(_kernel)
 # numpy's rules for floats: x / 0 is ±inf or NaN, as in the numpy kernels (not an error)
 _jit = partial(numba.njit, error_model="numpy")
@@ -336,7 +330,7 @@ def _euler_of(r, code, atol) -> tuple:
     1 at gimbal lock, or 2 for a matrix that is no rotation, or not finite (the numpy path
     then names what is wrong)."""
     err, det = _matrices._defects(_MATH, *r)
-    if not err <= atol or det < 0:
+    if _matrices._rejected(err, det, atol):
         return 2, 0.0, 0.0, 0.0
     a, b, c, d = _q._canonical(_MATH, *_q._shepperd(_MATH, *r))
     first, beta, third, lock = _euler_angles(_MATH, _PLANS[code], _EXTRINSIC[code],
@@ -369,7 +363,7 @@ def _euler_loop(m, code, atol, out, lo, hi) -> int:
 _CHUNK = 4096  # a loop over slices (a loop over start:stop of the whole arrays stays scalar)
 
 
-def _run(loop, ins: list, n: int, join=all):
+def _run(loop, ins: list, n: int, join=all) -> bool | int:
     """``loop(*ins, 0, n)``, shared among the worker threads for a long batch (the loops
     release the GIL); ``join`` makes one result of the parts'."""
     if n < _SHARED:
@@ -471,40 +465,44 @@ _ND, _empty, _new, _Quaternion = np.ndarray, np.empty, object.__new__, _q.Quater
 _SHORT = 4096  # the items of a short product: at most about 10 µs with the GIL held
 
 
+@_jit(inline="always")
+def _store3x3(r, out) -> None:
+    """The nine entries ``r`` (row by row) into ``out`` (3, 3)."""
+    out[0, 0], out[0, 1], out[0, 2] = r[0], r[1], r[2]
+    out[1, 0], out[1, 1], out[1, 2] = r[3], r[4], r[5]
+    out[2, 0], out[2, 1], out[2, 2] = r[6], r[7], r[8]
+
+
 @_jit
 def _one_matrix(a, b, c, d, out) -> bool:
     """The matrix of one quaternion into ``out`` (3, 3); False where |q|² is out of range."""
     r = _matrix_entries(None, a, b, c, d)
-    out[0, 0], out[0, 1], out[0, 2] = r[0], r[1], r[2]
-    out[1, 0], out[1, 1], out[1, 2] = r[3], r[4], r[5]
-    out[2, 0], out[2, 1], out[2, 2] = r[6], r[7], r[8]
+    _store3x3(r, out)
     return r[0] == r[0]
 
 
-def one_matrix(a: float, b: float, c: float, d: float) -> np.ndarray | None:
+def to_matrix_one(a: float, b: float, c: float, d: float) -> np.ndarray | None:
     """The matrix (3, 3) of the quaternion of Python floats ``(a, b, c, d)``, or None: the
     numpy path computes it (|q|² out of range)."""
     out = _empty((3, 3))
     return out if _one_matrix(a, b, c, d, out) else None
 
 
-@functools.cache
+@cache  # (two threads at the first call of an order may both compile it: no harm)
 def _angles_matrix(order: tuple):
     """``f(t0, t1, t2, out)``: the matrix of one set of Euler angles (Python floats, in the
-    order of the product) into ``out`` (3, 3), for the axes ``order`` (a constant of f)."""
+    order of the product) into ``out`` (3, 3), for the axes ``order`` (a constant of f,
+    compiled at its first call: once per order, 12 in all)."""
     product = _jit(_euler._turns_product(order))
 
     @_jit
     def one(t0, t1, t2, out):
-        r = _euler_matrix(_PY_MATH, order, product, t0, t1, t2)
-        out[0, 0], out[0, 1], out[0, 2] = r[0], r[1], r[2]
-        out[1, 0], out[1, 1], out[1, 2] = r[3], r[4], r[5]
-        out[2, 0], out[2, 1], out[2, 2] = r[6], r[7], r[8]
+        _store3x3(_euler_matrix(_PY_MATH, order, product, t0, t1, t2), out)
 
     return one
 
 
-def euler_matrix_one(order: tuple, t0: float, t1: float, t2: float) -> np.ndarray:
+def euler_to_matrix_one(order: tuple, t0: float, t1: float, t2: float) -> np.ndarray:
     """The matrix (3, 3) of one set of finite Euler angles (Python floats, in the order of
     the product ``order``), computed as the numpy path computes it."""
     out = _empty((3, 3))
@@ -577,7 +575,7 @@ def axis_angle_to_matrix(axis, angle) -> np.ndarray | None:
     return out.reshape((*shape, 3, 3)) if _run(_rodrigues_loop, [w, angle, out], n) else None
 
 
-def matrix_to_euler(R, seq: str, atol: float):
+def matrix_to_euler(R, seq: str, atol: float) -> tuple[np.ndarray, bool] | None:
     """``(angles, locked)``: the angles ``(*shape, 3)`` of the matrices ``R`` (a float64 array
     of shape ``(*shape, 3, 3)``) in the (valid) sequence ``seq``, and whether one is at
     gimbal lock; or None: the numpy path computes them (and says what is wrong with R)."""

@@ -138,7 +138,7 @@ def matrix_to_axis_angle(R: ArrayLike, atol: float = ATOL):
             "matrix_to_axis_angle needs numbers (it goes through Quaternion.from_matrix, "
             "whose branch symbols do not decide)"
         )
-    _check_atol(atol)
+    atol = _check_atol(atol)
     entries, shape = _entries(R, rows=True)
     if shape == ():
         return Quaternion._new(*_from_one_matrix(entries, atol, R), False).to_axis_angle()

@@ -58,17 +58,18 @@ def _parse(seq: str) -> tuple[str, bool]:
     return _sequence(seq)[:2]
 
 
-def _sequence(seq: str) -> tuple[str, bool, tuple[int, int, int]]:
-    """:func:`_parse`, and the :func:`_order` of the product."""
+def _sequence(seq: str) -> tuple:
+    """:func:`_parse`, the :func:`_order` of the product and its :func:`_turns_product`."""
     if type(seq) is str and len(seq) == 3:
         return _sequence_known(seq)  # a valid sequence is checked once, an invalid one raises
     return _sequence_known.__wrapped__(seq)
 
 
 @functools.cache
-def _sequence_known(seq: str) -> tuple[str, bool, tuple[int, int, int]]:
+def _sequence_known(seq: str) -> tuple:
     axes, extrinsic = _parse_checked(seq)
-    return axes, extrinsic, _order(axes, extrinsic)
+    order = _order(axes, extrinsic)
+    return axes, extrinsic, order, _turns_product(order)
 
 
 def _parse_checked(seq: str) -> tuple[str, bool]:
@@ -127,33 +128,30 @@ def euler_to_matrix(angles: ArrayLike, seq: str):
     """
     # the product in the order it is written: R_i(θ₀) R_j(θ₁) R_k(θ₂) intrinsic, and the
     # extrinsic sequence reversed, R_k(θ₂) R_j(θ₁) R_i(θ₀)
-    axes, extrinsic, order = _sequence(seq)
+    axes, extrinsic, order, product = _sequence(seq)
     t = finite_floats(angles, 3)
     if t is not None:  # one set of angles: Python floats
         if extrinsic:
             t.reverse()
         if _quaternion._fast is not None:  # the extra's kernel
-            return _quaternion._fast.euler_matrix_one(order, *t)
-        return np.array(_euler_matrix(PY, order, _turns_product(order), *t)).reshape(3, 3)
+            return _quaternion._fast.euler_to_matrix_one(order, *t)
+        return np.array(_euler_matrix(PY, order, product, *t)).reshape(3, 3)
     if is_symbolic(angles):
         t = [sympy().sympify(v) for v in angles]
         if len(t) != 3:
             raise ValueError(f"angles must have 3 entries, got {len(t)}")
         if extrinsic:
             t = t[::-1]
-        e = _euler_matrix(SP, order, _turns_product(order), *t)
+        e = _euler_matrix(SP, order, product, *t)
         return sympy().Matrix(3, 3, list(e))
     arr = as_finite(angles, "angles")
     trailing_shape(arr, (3,), "angles")
     if extrinsic:
         arr = arr[..., ::-1]
     if arr.ndim == 1:
-        return np.array(_euler_matrix(PY, order, _turns_product(order), *arr.tolist())).reshape(
-            3, 3
-        )
+        return np.array(_euler_matrix(PY, order, product, *arr.tolist())).reshape(3, 3)
     shape = arr.shape[:-1]
     ins = [flat(arr[..., k], shape) for k in range(3)]
-    product = _turns_product(order)
     return blocked(lambda *t: _euler_matrix(NP, order, product, *t), ins, 9, False, shape, (3, 3))
 
 
@@ -315,17 +313,16 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = ATOL) -> np.ndarray:
     array([ 0.1, -0.2,  0.3])
     """
     axes, extrinsic = _parse(seq)
-    if type(R) is not np.ndarray and is_symbolic(R):  # (an array is not: the usual case)
+    if type(R) is not np.ndarray and is_symbolic(R):  # (an array never is: no call for it)
         raise ValueError(
             "matrix_to_euler needs numbers (it goes through Quaternion.from_matrix, whose "
             "branch symbols do not decide)"
         )
-    _check_atol(atol)
+    atol = _check_atol(atol)
     done = None
-    # the extra's loop (None where it does not apply) compares with a float: an atol that
-    # converts exactly
-    if _quaternion._fast is not None and type(atol) in _EXACT and float(atol) == atol:
-        done = _quaternion._fast.matrix_to_euler(R, seq, float(atol))
+    if _quaternion._fast is not None:  # the extra's loop: None where it does not apply
+        letters = seq if type(seq) is str else str.__str__(seq)  # as _parse read them
+        done = _quaternion._fast.matrix_to_euler(R, letters, atol)
     if done is None:
         done = _angles_of_matrices(R, _plan(axes, extrinsic), extrinsic, atol)
     out, locked = done
@@ -337,9 +334,6 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = ATOL) -> np.ndarray:
             stacklevel=2,
         )
     return out
-
-
-_EXACT = (float, int, np.float64)  # no subclass: float(atol) is then its value, or unequal
 
 
 def _angles_of_matrices(R, plan, extrinsic: bool, atol: float) -> tuple:

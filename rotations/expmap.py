@@ -511,7 +511,7 @@ def matrix_to_rotvec(R: ArrayLike, atol: float = ATOL) -> np.ndarray:
     array([0.        , 3.14159265, 0.        ])
     """
     if not is_symbolic(R):
-        _check_atol(atol)
+        atol = _check_atol(atol)
         entries, shape = _entries(R, rows=True)
         if shape != ():  # one pass: each block's matrices to quaternions (checked) to vectors
             return _from_matrices(entries, shape, atol, R, _block_rotvec, 3, False)

@@ -229,9 +229,10 @@ def _defects(xp, *r):
     return xp.maxabs(*_gram(xp, *r)), _det(xp, *r)
 
 
-def _check_atol(atol) -> None:
+def _check_atol(atol) -> float:
+    """``atol`` as the float every check compares with, or a ValueError."""
     if type(atol) is float and 0 <= atol < math.inf:  # the common case, in one step
-        return
+        return atol
     ok = (
         isinstance(atol, (int, float, np.integer, np.floating))
         and not isinstance(atol, (bool, np.bool_))
@@ -245,20 +246,27 @@ def _check_atol(atol) -> None:
             ok = False
     if not ok:
         raise ValueError(f"atol must be a finite number >= 0 (as a float), got {atol!r:.80}")
+    return float(atol)
 
 
-def _raise_defects(err, det, atol: float, R, name: str = "R") -> None:
-    """ValueError naming what is wrong with R, if anything (NaN defects fail too)."""
-    ok = err <= atol if isinstance(err, float) else bool(np.all(err <= atol))
-    if not ok:
+def _rejected(err: float, det: float, atol: float) -> bool:
+    """Whether defects (numbers: the largest, and the least determinant) make a matrix no
+    rotation: max |RᵀR − I| above atol, or NaN, or a negative determinant."""
+    return not err <= atol or det < 0
+
+
+def _raise_defects(err: float, det: float, atol: float, R, name: str = "R") -> None:
+    """ValueError naming what is wrong with R, if :func:`_rejected` says so."""
+    if not _rejected(err, det, atol):
+        return
+    if not err <= atol:
         if not np.isfinite(np.asarray(R, dtype=float)).all():
             raise ValueError(f"{name} contains NaN or inf; expected finite real numbers")
         raise ValueError(
-            f"{name} is not orthogonal (max |RᵀR − I| = {np.max(err):.3g} > atol = {atol:g}); "
+            f"{name} is not orthogonal (max |RᵀR − I| = {err:.3g} > atol = {atol:g}); "
             "use nearest_rotation() to project a drifted matrix onto the rotations"
         )
-    if (det < 0) if isinstance(det, float) else np.any(det < 0):
-        raise ValueError(f"{name} is a reflection (det = -1), not a rotation (det = +1)")
+    raise ValueError(f"{name} is a reflection (det = -1), not a rotation (det = +1)")
 
 
 def is_rotation_matrix(R: ArrayLike, atol: float = ATOL):
@@ -289,7 +297,7 @@ def is_rotation_matrix(R: ArrayLike, atol: float = ATOL):
     >>> is_rotation_matrix(np.diag([1.0, 1.0, -1.0]))  # a reflection
     False
     """
-    _check_atol(atol)
+    atol = _check_atol(atol)
     entries, shape = _entries(_as_matrices(R))
     if shape == ():
         err, det = _defects(PY, *entries)

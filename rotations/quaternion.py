@@ -555,7 +555,7 @@ class Quaternion:
             # the extra's kernel (None where it does not apply), for floats alone (a slot may
             # have been written after construction)
             if _fast is not None and type(b) is float and type(c) is float and type(d) is float:
-                out = _fast.one_matrix(a, b, c, d)
+                out = _fast.to_matrix_one(a, b, c, d)
                 if out is not None:
                     return out
             n2 = _squares(a, b, c, d)
@@ -777,7 +777,7 @@ class Quaternion:
                 "from_matrix needs numbers: its branch (the largest diagonal entry of 4 q qᵀ) "
                 "is not decided by symbols; rotations.proofs proves each branch"
             )
-        _check_atol(atol)
+        atol = _check_atol(atol)
         entries, shape = _entries(R, rows=True)
         if shape == ():
             return cls._new(*_from_one_matrix(entries, atol, R), False)

@@ -12,6 +12,7 @@ import warnings
 
 import numpy as np
 import pytest
+import sympy
 from conftest import EDGE_ROTATIONS, GRID_QUATERNIONS, ROOT, SEED
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -21,7 +22,6 @@ import rotations.quaternion as qmod
 from rotations import (
     ATOL,
     SEQUENCES,
-    GimbalLockWarning,
     Quaternion,
     axis_angle_to_matrix,
     euler_to_matrix,
@@ -30,9 +30,9 @@ from rotations import (
 )
 
 if os.environ.get("CI"):
-    import numba  # noqa: F401 - under CI the extra is tested, never skipped
+    import numba  # under CI the extra is tested, never skipped
 else:
-    pytest.importorskip("numba")
+    numba = pytest.importorskip("numba")
 
 from rotations import _compiled  # noqa: E402
 
@@ -68,6 +68,12 @@ def angles(q):
 _x = np.random.default_rng(SEED).uniform(-4, 4, size=(2, 1000))
 LIBM = all(np.sin(x) == math.sin(x) and np.arctan2(x, y) == math.atan2(x, y)
            and np.tan(x) == math.tan(x) for x, y in _x.T)  # fmt: skip
+
+
+# numba's math.cos and math.sin are calls of the C library's, as Python's are, on the machines
+# the tests ran on; elsewhere they might differ in the last bit, and are compared to 4 ulps
+_cos_sin = numba.njit(lambda x: (math.cos(x), math.sin(x)))
+NUMBA_LIBM = all(_cos_sin(x) == (math.cos(x), math.sin(x)) for x in _x.ravel())
 
 
 def both(op, q, p, v):
@@ -239,7 +245,7 @@ def test_the_matrix_of_one_quaternion():
     for q in singles:
         assert type(q.a) is float
         n2 = q.a * q.a + q.b * q.b + q.c * q.c + q.d * q.d
-        taken = _compiled.one_matrix(q.a, q.b, q.c, q.d) is not None
+        taken = _compiled.to_matrix_one(q.a, q.b, q.c, q.d) is not None
         assert taken == (backend._TINY <= n2 < math.inf)
         assert_same("to_matrix", q, None, None)
 
@@ -341,6 +347,36 @@ def test_the_short_product_checks_its_arguments(monkeypatch):
 SEQS = [*SEQUENCES, *(seq.upper() for seq in SEQUENCES)]
 
 
+def spy(monkeypatch, name: str) -> list:
+    """What each call of the extra's function ``name`` returns, recorded in the list (the
+    library calls it through the module, as ``_fast.name``)."""
+    results: list = []
+    original = getattr(_compiled, name)
+
+    def recorded(*args):
+        results.append(original(*args))
+        return results[-1]
+
+    monkeypatch.setattr(_compiled, name, recorded)
+    return results
+
+
+def test_the_library_calls_the_single_and_euler_kernels(monkeypatch):
+    """With the extra on, the library's functions do reach its kernels, which compute."""
+    monkeypatch.setattr(qmod, "_fast", _compiled)
+    calls = {name: spy(monkeypatch, name)
+             for name in ("matrix_to_euler", "to_matrix_one", "euler_to_matrix_one")}  # fmt: skip
+    R = matrices((4,))
+    matrix_to_euler(R, "zxz")
+    matrix_to_euler(R[0], "ZXZ")
+    matrix_to_euler(R[0], np.str_("xyz"))  # (read by its letters)
+    Quaternion(0.5, 0.1, -0.3, 0.8).to_matrix()
+    euler_to_matrix([0.1, 0.2, 0.3], "yzy")
+    euler_to_matrix(np.array([0.1, 0.2, 0.3]), "YZY")
+    assert [len(c) for c in calls.values()] == [3, 1, 2]
+    assert all(x is not None for c in calls.values() for x in c)
+
+
 def euler_both(R, seq, atol=ATOL):
     """The angles (or the ValueError's message) of ``matrix_to_euler`` and the gimbal-lock
     warnings it gave, on the numpy path and compiled."""
@@ -361,6 +397,7 @@ def euler_both(R, seq, atol=ATOL):
 
 
 def assert_same_angles(R, seq, atol=ATOL):
+    """The numpy path's result (or message) after comparing it with the compiled one."""
     (numpy_path, warned), (compiled, warned_compiled) = euler_both(R, seq, atol)
     assert warned_compiled == warned
     if isinstance(numpy_path, str):
@@ -372,6 +409,7 @@ def assert_same_angles(R, seq, atol=ATOL):
         assert compiled.shape == numpy_path.shape and compiled.dtype == numpy_path.dtype
         assert np.array_equal(compiled, numpy_path)
         assert np.array_equal(np.signbit(compiled), np.signbit(numpy_path))
+    return numpy_path
 
 
 def matrices(shape, seed=SEED):
@@ -404,6 +442,9 @@ def test_the_matrix_of_one_set_of_euler_angles(seq):
                 finally:
                     qmod._fast = saved
             assert out[0].shape == out[1].shape == (3, 3)
+            if not NUMBA_LIBM:
+                np.testing.assert_array_max_ulp(out[1], out[0], maxulp=4)
+                continue
             assert np.array_equal(out[0], out[1])
             assert np.array_equal(np.signbit(out[0]), np.signbit(out[1]))
 
@@ -427,9 +468,7 @@ def test_matrix_to_euler_at_named_hard_cases(seq):
     edges = [Quaternion.from_axis_angle(np.array(axis) / np.linalg.norm(axis), angle).to_array()
              for axis, angle in EDGE_ROTATIONS.values()]  # fmt: skip
     R = np.concatenate([batch(edges + GRID_QUATERNIONS).to_matrix(), locked_matrices(seq)])
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GimbalLockWarning)
-        assert _compiled.matrix_to_euler(R, seq, ATOL) is not None
+    assert _compiled.matrix_to_euler(R, seq, ATOL) is not None
     for one in R:
         assert_same_angles(one, seq)
     assert_same_angles(R, seq)
@@ -473,10 +512,10 @@ class _Lying(float):
         return 1e300
 
 
-def test_matrix_to_euler_with_an_atol_that_is_not_a_float():
-    """An atol that a float cannot hold exactly (a long double just below the defect, an
-    int past 2⁵³, a float subclass) is the numpy path's, which compares with it as it is;
-    ints and numpy floats that convert exactly run compiled."""
+def test_matrix_to_euler_with_an_atol_that_is_not_a_float(monkeypatch):
+    """Both paths compare with the float an atol converts to, a long double just below the
+    defect, an int past 2⁵³ and a float subclass included, and the loop computes them."""
+    taken = spy(monkeypatch, "matrix_to_euler")
     R = euler_to_matrix([0.1, 0.2, 0.3], "xyz") * (1 + 1e-7)
     err = float(np.max(np.abs(R.T @ R - np.eye(3))))
     below = np.longdouble(err) * (1 - np.longdouble(2) ** -60)  # float(below) may be err
@@ -485,7 +524,9 @@ def test_matrix_to_euler_with_an_atol_that_is_not_a_float():
              (R, np.float64(err)), (R, np.float32(1e-6)), (R, 1), (R, 0)]  # fmt: skip
     for M, atol in cases:
         for x in (M, M[None], np.repeat(M[None], 3, axis=0)):
-            assert_same_angles(x, "xyz", atol)
+            refused = isinstance(assert_same_angles(x, "xyz", atol), str)
+            assert (taken[-1] is None) == refused  # the loop refuses what numpy refuses
+    assert len(taken) == 3 * len(cases)
 
 
 @pytest.mark.parametrize("threads", [2, 3, 4])
@@ -530,8 +571,10 @@ def test_matrix_to_euler_of_other_kinds_of_input():
             assert x is unpickled  # (another dtype object: the numpy path, as for products)
         assert_same_angles(x, "zyx")
     assert _compiled.matrix_to_euler(R, "xyzz", ATOL) is None  # (never a valid sequence)
-    assert _compiled.matrix_to_euler(R, np.str_("xyz"), ATOL) is None  # a str subclass
+    assert _compiled.matrix_to_euler(R, np.str_("xyz"), ATOL) is None  # (given its letters)
     assert_same_angles(R, np.str_("xyz"))
+    symbols = np.array(sympy.symbols("r:9"), dtype=object).reshape(3, 3)
+    assert_same_angles(symbols, "xyz")  # refused by name, before the extra is asked
 
 
 finite = st.floats(allow_nan=False, allow_infinity=False, width=64)

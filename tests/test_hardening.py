@@ -618,7 +618,7 @@ def test_a_determinant_that_overflows_hides_no_reflection():
     calls = (Quaternion.from_matrix, lambda R, atol: rot.matrix_to_euler(R, "xyz", atol),
              rot.matrix_to_axis_angle, rot.matrix_to_rotvec)  # fmt: skip
     for call in calls:
-        call(huge, atol=1e300)  # alone: let through, as asked
+        assert call(huge, atol=1e300) is not None  # alone: let through, as asked
         with pytest.raises(ValueError, match="reflection"):
             call(batch, atol=1e300)
         with pytest.raises(ValueError, match="reflection"):
