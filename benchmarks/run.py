@@ -47,7 +47,7 @@ import rotations._backend as backend
 import rotations.quaternion as qmod
 from rotations import Quaternion
 
-try:  # the optional extra: numba's loops over the kernels of five operations
+try:  # the optional extra: numba's loops over the kernels of some operations
     from rotations import _compiled
 except ImportError:
     _compiled = None
@@ -792,7 +792,8 @@ def summary(ops, rows, meta) -> str:
         lines += [
             "",
             "With the optional extra `compiled` (`ROTATIONS_COMPILED=1`: numba's loops over "
-            "the kernels of the operations below; the others are as above):",
+            'the kernels of the operations below; the others, and a "–" here, are the '
+            "numpy path's, as above):",
             "",
             head + " |",
             "|---|" + "---|" * len(sizes),
