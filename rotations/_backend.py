@@ -251,17 +251,6 @@ def _power_of_two_scale(m):
     return np.ldexp(1.0, np.minimum(1000, -e))
 
 
-def _wrap(xp, x):
-    """The angles in (-π, π]: x − 2πk with k the integer nearest to x/(2π), then the ends
-    moved in (a value at −π, or rounded past π, by one turn); NaN for inf and NaN. (π − (π −
-    x) mod 2π would keep only the digits of x that π has: 1e-10 became 1.00000008e-10.)
-    The namespaces' ``wrap``, and the compiled extra's."""
-    turn = 2.0 * math.pi
-    y = x - turn * xp.rint(x * (1.0 / turn))
-    y = xp.where(y <= -math.pi, y + turn, y)
-    return xp.where(y > math.pi, y - turn, y)
-
-
 class PY:
     """Scalar namespace: Python floats and ``math``."""
 
@@ -295,14 +284,18 @@ class PY:
         return options[k]
 
     @staticmethod
-    def rint(x):
-        """The nearest integer, ties to even, with the sign of x (as np.rint: -0.3 gives
-        -0.0); inf and NaN as they are."""
-        return math.copysign(round(x), x) if math.isfinite(x) else x
-
-    @staticmethod
     def wrap(x):
-        return _wrap(PY, x)
+        """The angle in (-π, π], as :meth:`NP.wrap` computes it (π − (π − x) mod 2π would
+        keep only the digits of x that π has: 1e-10 became 1.00000008e-10)."""
+        if not math.isfinite(x):
+            return math.nan
+        turn = 2.0 * math.pi
+        # the nearest integer, ties to even, with the sign of x (rint(-0.3) is -0.0)
+        k = math.copysign(round(x * (1.0 / turn)), x)
+        y = x - turn * k
+        if y <= -math.pi:
+            y += turn
+        return y - turn if y > math.pi else y
 
     @staticmethod
     def squares_in_range(squares, x, divided: bool):
@@ -418,11 +411,14 @@ class NP:
             total += x * wx
         return total
 
-    rint = np.rint
-
     @staticmethod
     def wrap(x):
-        return _wrap(NP, x)
+        """The angles in (-π, π]: x − 2πk with k the integer nearest to x/(2π), then the
+        ends moved in (a value at −π, or rounded past π, by one turn)."""
+        turn = 2.0 * np.pi
+        y = x - turn * np.rint(x * (1.0 / turn))
+        y = np.where(y <= -np.pi, y + turn, y)
+        return np.where(y > np.pi, y - turn, y)
 
     @staticmethod
     def squares_in_range(squares, x, divided: bool):

@@ -164,8 +164,9 @@ def _maxabs(xp, v0, v1, v2, v3, v4, v5):  # NaN if any is NaN, as np.maximum
     return impl
 
 
-overload_method(_MathType, "rint")(lambda xp, x: lambda xp, x: np.rint(x))
-overload_method(_MathType, "wrap")(lambda xp, x: lambda xp, x: _backend._wrap(xp, x))
+# the angle wrap of one number: PY's, which computes NP.wrap's bits (tests/test_fast_paths.py)
+_wrap = register_jitable(_backend.PY.wrap)
+overload_method(_MathType, "wrap")(lambda xp, x: lambda xp, x: _wrap(x))
 
 
 _MATH = _Math()
@@ -192,7 +193,7 @@ _PY_MATH = _PyMath()
 for _kernel in (_q._normalized, _q._canonical, _q._slerp_angle, _q._slerp_weights,
                 _q._matrix_of, _q._shepperd, _backend._cos_sin_of_tan, _matrices._gram,
                 _matrices._det, _matrices._defects, _matrices._rejected, _matrices._principal,
-                _euler._half_angle_parts, _backend._wrap):  # fmt: skip
+                _euler._half_angle_parts):  # fmt: skip
     register_jitable(_kernel)
 # numpy's rules for floats: x / 0 is ±inf or NaN, as in the numpy kernels (not an error)
 _jit = partial(numba.njit, error_model="numpy")
