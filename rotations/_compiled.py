@@ -110,22 +110,22 @@ def _scaled_in_range(xp, x, zero=None):
     return impl
 
 
+def _namespace(name: str):
+    """An object that compiled code takes for a constant of its own type (returned too), on
+    which the namespace's functions are registered as methods."""
+    kind = type(f"{name}Type", (types.Dummy,), {})
+    instance_type = kind(f"rotations.{name}")
+    register_model(kind)(models.OpaqueModel)
+    lower_constant(kind)(lambda context, builder, ty, value: context.get_dummy_value())
+    value = type(name, (), {})()
+    typeof_impl.register(type(value))(lambda value, context: instance_type)
+    return value, kind
+
+
 # xp of the kernels in compiled code: one number at a time, computed as the numpy namespace
 # NP computes it (math's sqrt, sin, atan2 and tan are the C library's, as numpy's float64
 # ones are where it has no loops of its own)
-class _Math:
-    pass
-
-
-class _MathType(types.Dummy):
-    def __init__(self):
-        super().__init__("rotations.xp")
-
-
-_MATH_TYPE = _MathType()
-register_model(_MathType)(models.OpaqueModel)
-typeof_impl.register(_Math)(lambda value, context: _MATH_TYPE)
-lower_constant(_MathType)(lambda context, builder, ty, value: context.get_dummy_value())
+_MATH, _MathType = _namespace("xp")
 overload_method(_MathType, "sqrt")(lambda xp, x: lambda xp, x: math.sqrt(x))
 overload_method(_MathType, "sin")(lambda xp, x: lambda xp, x: math.sin(x))
 overload_method(_MathType, "atan2")(lambda xp, y, x: lambda xp, y, x: math.atan2(y, x))
@@ -169,26 +169,10 @@ _wrap = register_jitable(_backend.PY.wrap)
 overload_method(_MathType, "wrap")(lambda xp, x: lambda xp, x: _wrap(x))
 
 
-_MATH = _Math()
-
-
 # xp of the kernels of one rotation: Python's math, as the namespace PY computes (numpy's
 # path for one set of Euler angles takes math's cosine and sine, not the half tangent)
-class _PyMath:
-    pass
-
-
-class _PyMathType(types.Dummy):
-    def __init__(self):
-        super().__init__("rotations.py")
-
-
-_PY_MATH_TYPE = _PyMathType()
-register_model(_PyMathType)(models.OpaqueModel)
-typeof_impl.register(_PyMath)(lambda value, context: _PY_MATH_TYPE)
-lower_constant(_PyMathType)(lambda context, builder, ty, value: context.get_dummy_value())
+_PY_MATH, _PyMathType = _namespace("py")
 overload_method(_PyMathType, "cos_sin")(lambda xp, x: lambda xp, x: (math.cos(x), math.sin(x)))
-_PY_MATH = _PyMath()
 
 for _kernel in (_q._normalized, _q._canonical, _q._slerp_angle, _q._slerp_weights,
                 _q._matrix_of, _q._shepperd, _backend._cos_sin_of_tan, _matrices._gram,
