@@ -28,7 +28,7 @@ in the kernel under- or overflows (the numpy path would otherwise rescale); for 
 finite t of at most 2⁵² in size. In compiled code ``_scaled`` is the in-range case alone: f
 = 1, and NaN for |x|² out of range, which the loop reports. Anything else goes to the numpy
 path, with the same results and errors as without the extra: other broadcasts, lists, other
-dtypes, an atol that a float does not hold exactly (turned away before any loop runs), or,
+dtypes (turned away before any loop runs), or,
 found by the loop, which has then computed the whole batch once for nothing, a non-finite
 product, a zero, huge or tiny quaternion or axis, a vector entry outside the range, a t out
 of range, a matrix that is not a rotation within ``atol`` (the loop stops at the first; the
@@ -303,10 +303,10 @@ def _rodrigues_loop(w, theta, out, lo, hi) -> bool:
 
 
 # matrix_to_euler: the 24 sequences by number (quicker to pass than the plan, a tuple)
-_SEQUENCES = [*_euler.SEQUENCES, *(seq.upper() for seq in _euler.SEQUENCES)]
-_CODES = {seq: k for k, seq in enumerate(_SEQUENCES)}
-_PLANS = tuple(_euler._plan(*_euler._parse(seq)) for seq in _SEQUENCES)
-_EXTRINSIC = tuple(_euler._parse(seq)[1] for seq in _SEQUENCES)
+_SEQUENCES = [(axes, extrinsic) for axes in _euler.SEQUENCES for extrinsic in (True, False)]
+_CODES = {parsed: k for k, parsed in enumerate(_SEQUENCES)}
+_PLANS = tuple(_euler._plan(axes, extrinsic) for axes, extrinsic in _SEQUENCES)
+_EXTRINSIC = tuple(extrinsic for _, extrinsic in _SEQUENCES)
 
 
 @_jit(inline="always")
@@ -560,13 +560,14 @@ def axis_angle_to_matrix(axis, angle) -> np.ndarray | None:
     return out.reshape((*shape, 3, 3)) if _run(_rodrigues_loop, [w, angle, out], n) else None
 
 
-def matrix_to_euler(R, seq: str, atol: float) -> tuple[np.ndarray, bool] | None:
+def matrix_to_euler(R, axes: str, extrinsic: bool, atol: float) -> tuple[np.ndarray, bool] | None:
     """``(angles, locked)``: the angles ``(*shape, 3)`` of the matrices ``R`` (a float64 array
-    of shape ``(*shape, 3, 3)``) in the (valid) sequence ``seq``, and whether one is at
-    gimbal lock; or None: the numpy path computes them (and says what is wrong with R)."""
+    of shape ``(*shape, 3, 3)``) in the sequence that ``euler._parse`` read as ``axes,
+    extrinsic``, and whether one is at gimbal lock; or None: the numpy path computes them
+    (and says what is wrong with R)."""
     if type(R) is not _ND or R.dtype is not _F64:
         return None
-    code = _CODES.get(seq) if type(seq) is str else None  # (a subclass may compare oddly)
+    code = _CODES.get((axes, extrinsic))
     if R.shape == (3, 3) and code is not None:
         out = _empty(3)
         status = _euler_one(R, code, atol, out)

@@ -321,8 +321,7 @@ def matrix_to_euler(R: ArrayLike, seq: str, atol: float = ATOL) -> np.ndarray:
     atol = _check_atol(atol)
     done = None
     if _quaternion._fast is not None:  # the extra's loop: None where it does not apply
-        letters = seq if type(seq) is str else str.__str__(seq)  # as _parse read them
-        done = _quaternion._fast.matrix_to_euler(R, letters, atol)
+        done = _quaternion._fast.matrix_to_euler(R, axes, extrinsic, atol)
     if done is None:
         done = _angles_of_matrices(R, _plan(axes, extrinsic), extrinsic, atol)
     out, locked = done

@@ -35,6 +35,7 @@ else:
     numba = pytest.importorskip("numba")
 
 from rotations import _compiled  # noqa: E402
+from rotations.euler import _parse  # noqa: E402
 
 OPS = {
     "product": lambda q, p, v: (q * p).to_array(),
@@ -421,7 +422,7 @@ def matrices(shape, seed=SEED):
 @pytest.mark.parametrize("shape", [(), (1,), (10,), (7, 5), (1000,)])
 def test_matrix_to_euler_gives_the_same_bits(seq, shape):
     R = matrices(shape)
-    assert _compiled.matrix_to_euler(R, seq, ATOL) is not None  # computed by the loop
+    assert _compiled.matrix_to_euler(R, *_parse(seq), ATOL) is not None  # computed by the loop
     assert_same_angles(R, seq)
 
 
@@ -468,7 +469,7 @@ def test_matrix_to_euler_at_named_hard_cases(seq):
     edges = [Quaternion.from_axis_angle(np.array(axis) / np.linalg.norm(axis), angle).to_array()
              for axis, angle in EDGE_ROTATIONS.values()]  # fmt: skip
     R = np.concatenate([batch(edges + GRID_QUATERNIONS).to_matrix(), locked_matrices(seq)])
-    assert _compiled.matrix_to_euler(R, seq, ATOL) is not None
+    assert _compiled.matrix_to_euler(R, *_parse(seq), ATOL) is not None
     for one in R:
         assert_same_angles(one, seq)
     assert_same_angles(R, seq)
@@ -553,7 +554,7 @@ def test_matrix_to_euler_of_other_kinds_of_input():
     kinds = [R.transpose(0, 2, 1), R[::2], frozen, frozen[0], R[2].T, np.empty((0, 3, 3)),
              np.empty((2, 0, 3, 3))]  # fmt: skip
     for x in kinds:
-        assert _compiled.matrix_to_euler(x, "zyx", ATOL) is not None
+        assert _compiled.matrix_to_euler(x, *_parse("zyx"), ATOL) is not None
         assert_same_angles(x, "zyx")
     others = [
         R.astype(np.float32),
@@ -567,11 +568,11 @@ def test_matrix_to_euler_of_other_kinds_of_input():
         R[0, 0],
     ]
     for x in others:
-        if _compiled.matrix_to_euler(x, "zyx", ATOL) is not None:
+        if _compiled.matrix_to_euler(x, *_parse("zyx"), ATOL) is not None:
             assert x is unpickled  # (another dtype object: the numpy path, as for products)
         assert_same_angles(x, "zyx")
-    assert _compiled.matrix_to_euler(R, "xyzz", ATOL) is None  # (never a valid sequence)
-    assert _compiled.matrix_to_euler(R, np.str_("xyz"), ATOL) is None  # (given its letters)
+    assert _compiled.matrix_to_euler(R, "xyzz", True, ATOL) is None  # (never a valid sequence)
+    assert _compiled.matrix_to_euler(R, *_parse(np.str_("xyz")), ATOL) is not None  # its letters
     assert_same_angles(R, np.str_("xyz"))
     symbols = np.array(sympy.symbols("r:9"), dtype=object).reshape(3, 3)
     assert_same_angles(symbols, "xyz")  # refused by name, before the extra is asked
